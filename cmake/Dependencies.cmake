@@ -1,0 +1,21 @@
+# Finds every dependency; a missing one stops configuration with its Debian package name.
+macro(saltation_require pkg apt_name)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR "saltation: required package ${pkg} not found. "
+                        "Install it with: apt-get install ${apt_name} (or run scripts/install_deps.sh)")
+  endif()
+endmacro()
+
+saltation_require(Eigen3 libeigen3-dev 3.3 NO_MODULE)
+saltation_require(Boost libboost-dev 1.71)
+saltation_require(HDF5 libhdf5-dev COMPONENTS C)
+saltation_require(tomlplusplus libtomlplusplus-dev)
+saltation_require(CLI11 libcli11-dev)
+saltation_require(OpenMP libomp-dev)
+if(SALTATION_BUILD_TESTS)
+  saltation_require(Catch2 catch2 2)
+endif()
+if(HDF5_VERSION VERSION_LESS 1.10)
+  message(FATAL_ERROR "saltation: HDF5 >= 1.10 required, found ${HDF5_VERSION} (apt-get install libhdf5-dev)")
+endif()

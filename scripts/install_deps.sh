@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs the build and analysis dependencies from Debian's packages; skips what is already there.
+set -euo pipefail
+packages=(cmake make g++ libeigen3-dev libboost-dev libboost-random-dev libhdf5-dev
+          catch2 libtomlplusplus-dev libcli11-dev libomp-dev
+          python3-numpy python3-h5py python3-matplotlib python3-scipy python3-pytest)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+echo "install_deps: installing ${missing[*]}"
+if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
+$SUDO apt-get update
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"

@@ -1,0 +1,10 @@
+#pragma once
+// Each subcommand registers its options and a callback that calls the library.
+#include <CLI/CLI.hpp>
+
+namespace saltation::cli {
+
+void add_collide_command(CLI::App& app);
+void add_bed_command(CLI::App& app);
+
+}  // namespace saltation::cli

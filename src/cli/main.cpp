@@ -1,0 +1,33 @@
+// The saltation CLI. Exit codes: 0 success, 2 bad input, 1 any other failure.
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+#include "saltation/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"saltation: Monte Carlo ensemble engine for bedload saltation (Czernuszenko 2009)"};
+  app.set_version_flag("--version", std::string("saltation ") + SALTATION_VERSION);
+  app.require_subcommand(1);
+  saltation::cli::add_collide_command(app);
+  saltation::cli::add_bed_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "saltation: error: " << e.what() << "\n";
+    return 2;
+  } catch (const saltation::InputError& e) {
+    std::cerr << "saltation: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "saltation: failed: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
