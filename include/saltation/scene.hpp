@@ -107,3 +107,13 @@ struct Scene {
 };
 
 }  // namespace saltation
+
+namespace saltation {
+
+// Parses and validates a TOML scene; `overrides` are "section.key=value" strings applied first.
+// Throws InputError naming the offending key and its allowed range. `origin` names the source in messages.
+Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& overrides,
+                  const std::string& origin = "scene");
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+}  // namespace saltation

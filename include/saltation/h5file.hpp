@@ -1,0 +1,63 @@
+#pragma once
+// Thin RAII layer over the HDF5 1.10 C API: plain arrays and attributes, no compound types.
+// An H5Writer writes to "<path>.tmp-<pid>" and renames it to <path> only on commit(), so a
+// failed or interrupted write leaves no half-written file behind.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace saltation {
+
+class H5Writer {
+ public:
+  explicit H5Writer(std::string path);
+  ~H5Writer();  // without commit(): closes and removes the temporary file
+  H5Writer(const H5Writer&) = delete;
+  H5Writer& operator=(const H5Writer&) = delete;
+
+  // Groups are created on demand from "/a/b/c"-style paths.
+  void write(const std::string& dataset, const std::vector<double>& values);
+  void write(const std::string& dataset, const std::vector<std::uint64_t>& values);
+  // A row-major rows x cols float64 matrix.
+  void write_matrix(const std::string& dataset, const std::vector<double>& values, std::size_t rows,
+                    std::size_t cols);
+
+  // Attributes on an object ("/" for the root, or a group or dataset path).
+  void attribute(const std::string& object, const std::string& name, const std::string& value);
+  void attribute(const std::string& object, const std::string& name, double value);
+  void attribute(const std::string& object, const std::string& name, std::uint64_t value);
+  void attribute(const std::string& object, const std::string& name, const std::vector<std::int64_t>& values);
+  void attribute(const std::string& object, const std::string& name, const std::vector<std::string>& values);
+
+  void commit();  // flush, close, rename into place
+
+ private:
+  std::int64_t ensure_group(const std::string& group_path);
+  std::int64_t open_object(const std::string& object);
+  std::string path_;
+  std::string temp_path_;
+  std::int64_t file_ = -1;  // hid_t
+  bool committed_ = false;
+};
+
+// Reading, for tests and tools.
+class H5Reader {
+ public:
+  explicit H5Reader(const std::string& path);
+  ~H5Reader();
+  H5Reader(const H5Reader&) = delete;
+  H5Reader& operator=(const H5Reader&) = delete;
+
+  bool exists(const std::string& object) const;
+  std::vector<double> read_doubles(const std::string& dataset) const;
+  std::vector<std::uint64_t> read_uint64(const std::string& dataset) const;
+  std::string string_attribute(const std::string& object, const std::string& name) const;
+  double double_attribute(const std::string& object, const std::string& name) const;
+  std::uint64_t uint64_attribute(const std::string& object, const std::string& name) const;
+  std::vector<std::int64_t> int_array_attribute(const std::string& object, const std::string& name) const;
+
+ private:
+  std::int64_t file_ = -1;  // hid_t
+};
+
+}  // namespace saltation
