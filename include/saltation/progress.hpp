@@ -1,0 +1,44 @@
+#pragma once
+// Progress reporting and Ctrl-C handling for long ensemble runs.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+namespace saltation {
+
+// "  42.0%  123456 hops/s  ETA 12 s": done of total work units after `elapsed_s` seconds.
+std::string format_progress(std::uint64_t done, std::uint64_t total, double elapsed_s);
+
+// Rewrites one status line on `out` (a terminal), at most once per `interval_s`.
+// Not thread-safe: call update() from a single thread.
+class ProgressReporter {
+ public:
+  ProgressReporter(std::ostream& out, std::uint64_t total, double interval_s = 0.25);
+  void update(std::uint64_t done);
+  void finish();  // ends the status line, if one was printed
+  std::uint64_t lines_printed() const { return printed_; }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::ostream& out_;
+  std::uint64_t total_;
+  double interval_s_;
+  Clock::time_point start_, last_;
+  std::uint64_t printed_ = 0;
+};
+
+// While alive, SIGINT sets a flag instead of killing the process, so the run can stop between
+// hops and leave no output file. The previous handler is restored on destruction.
+// Only one guard may exist at a time (the signal handler needs process-wide state).
+class InterruptGuard {
+ public:
+  InterruptGuard();
+  ~InterruptGuard();
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+  const std::atomic<bool>& flag() const;
+};
+
+}  // namespace saltation
