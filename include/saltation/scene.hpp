@@ -36,7 +36,7 @@ struct Flow {
   double roughness_height = 0.0;  // k_s, m (default: D)
   double zero_plane_depth = 0.0;  // distance of the log law's zero plane below the bed crest, m (default 0.25 k_s)
   double depth = 0.1;             // water depth H above the bed crest, m
-  double karman = 0.41;
+  double karman = 0.41;           // von Karman constant of the log law
 };
 
 enum class DragLaw { Standard, Stokes, None };
@@ -58,7 +58,7 @@ enum class FailurePolicy {
 };
 
 struct BedCollision {
-  BedLaw law;  // restitution, friction, friction law, mass ratio, entrainment limit (m/s)
+  BedLaw law;  // restitution, friction, friction law, mass ratio, entrainment limit (in m/s here)
   FailurePolicy on_failure = FailurePolicy::Reentrain;
 };
 
@@ -92,6 +92,16 @@ struct HistogramSpec {
   std::uint32_t bins = 100;
 };
 
+// A recorded per-hop quantity: its key under [histograms], the unit its histogram is kept in,
+// and the default range.
+struct HistogramQuantity {
+  const char* name;
+  const char* units;  // "D", "s", "deg" or "u*"
+  HistogramSpec defaults;  // duration: load_scene() uses [0, 20 D/u*) instead, to fit sand and gravel alike
+};
+// length, height, duration, takeoff_angle, incidence_angle, collision_angle, velocity (in that order).
+const std::vector<HistogramQuantity>& histogram_quantities();
+
 struct Scene {
   Sediment sediment;
   Fluid fluid;
@@ -102,6 +112,7 @@ struct Scene {
   EnsembleSpec ensemble;
   IntegratorSpec integrator;
   // Keyed by quantity: length, height, duration, takeoff_angle, incidence_angle, collision_angle, velocity.
+  // load_scene() fills every quantity.
   std::map<std::string, HistogramSpec> histograms;
   std::string source_text;  // the scene file as given, with --set overrides appended as comments
 };

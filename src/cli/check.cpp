@@ -1,0 +1,35 @@
+// saltation check SCENE [--set k=v]... [--json]: validates a scene and prints its derived quantities.
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "saltation/derived.hpp"
+#include "saltation/scene.hpp"
+
+namespace saltation::cli {
+
+void add_check_command(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::vector<std::string> overrides;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "check", "Validate a scene without running it; print derived quantities and the active force terms");
+  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--json", opt->json, "print one JSON object instead of text");
+  cmd->callback([opt] {
+    const Scene scene = load_scene(opt->scene, opt->overrides);
+    if (opt->json)
+      std::cout << check_json(scene, opt->scene).dump(2) << "\n";
+    else
+      std::cout << check_report(scene, opt->scene);
+  });
+}
+
+}  // namespace saltation::cli
