@@ -2,6 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "saltation/errors.hpp"
 
 namespace saltation {
 
@@ -38,7 +43,7 @@ void write_ensemble(H5Writer& file, const EnsembleResult& r, const Scene& scene)
     file.write(group + "/counts", s.histogram.counts());
     file.write(group + "/edges", s.histogram.edges());
     file.attribute(group, "units", std::string(units_of(s.quantity)));
-    file.attribute(group, "mean", s.moments.n > 0 ? s.moments.mean : std::nan(""));
+    file.attribute(group, "mean", s.moments.mean_or_nan());
     file.attribute(group, "std", s.moments.std());
     file.attribute(group, "stderr", s.stderr_of_mean);
     file.attribute(group, "n", s.moments.n);
@@ -55,7 +60,7 @@ Json ensemble_summary(const EnsembleResult& r) {
   for (const auto& s : r.quantities) {
     quantities.set(to_string(s.quantity), Json::object()
                                               .set("units", units_of(s.quantity))
-                                              .set("mean", s.moments.n > 0 ? s.moments.mean : Json())
+                                              .set("mean", s.moments.mean_or_nan())
                                               .set("std", s.moments.std())
                                               .set("stderr", s.stderr_of_mean)
                                               .set("n", s.moments.n));
@@ -77,6 +82,36 @@ Json ensemble_summary(const EnsembleResult& r) {
       .set("threads", r.threads)
       .set("wall_time_s", r.wall_time_s)
       .set("hops_per_second", r.wall_time_s > 0.0 ? hops / r.wall_time_s : Json());
+}
+
+std::string default_output_path(const std::string& scene_path) {
+  return std::filesystem::path(scene_path).stem().string() + ".h5";
+}
+
+std::string run_report(const EnsembleResult& r, const std::string& output) {
+  std::string out;
+  char line[200];
+  std::snprintf(line, sizeof line, "%llu grains x %llu hops (+%llu burn-in) -> %s\n",
+                static_cast<unsigned long long>(r.grains), static_cast<unsigned long long>(r.hops_per_grain),
+                static_cast<unsigned long long>(r.burn_in), output.c_str());
+  out += line;
+  std::snprintf(line, sizeof line, "  %-16s %14s %12s %12s %10s\n", "quantity", "mean", "stderr", "std", "n");
+  out += line;
+  for (const auto& s : r.quantities) {
+    const std::string name = std::string(to_string(s.quantity)) + " [" + units_of(s.quantity) + "]";
+    std::snprintf(line, sizeof line, "  %-16s %14.6g %12.3g %12.4g %10llu\n", name.c_str(), s.moments.mean_or_nan(),
+                  s.stderr_of_mean, s.moments.std(), static_cast<unsigned long long>(s.moments.n));
+    out += line;
+  }
+  out += "  outcomes:";
+  for (int k = 0; k < kOutcomeCount; ++k)
+    out += std::string(" ") + to_string(static_cast<Outcome>(k)) + "=" + std::to_string(r.outcomes[k]);
+  out += " reentrainment=" + std::to_string(r.reentrainments) + "\n";
+  if (r.grain_collisions_skipped_dilute) out += "  grain-grain collisions skipped: dilute regime (C < 1e-3)\n";
+  std::snprintf(line, sizeof line, "  %.3g s wall, %.4g hops/s on %d threads\n", r.wall_time_s,
+                r.wall_time_s > 0.0 ? static_cast<double>(r.hops_flown) / r.wall_time_s : 0.0, r.threads);
+  out += line;
+  return out;
 }
 
 void write_trajectory(H5Writer& file, const Trajectory& tr, const Scene& scene) {
@@ -121,6 +156,31 @@ void write_trajectory_csv(std::ostream& out, const Trajectory& tr) {
     std::snprintf(line, sizeof line, "%.10g,%.10g,%.10g,%.10g,%.10g,%llu,%s\n", s.t, s.position.x(), s.position.y(),
                   s.velocity.x(), s.velocity.y(), static_cast<unsigned long long>(p.hop), s.step_end ? "step" : "dense");
     out << line;
+  }
+}
+
+void save_trajectory(const std::string& path, const Trajectory& tr, const Scene& scene) {
+  const auto extension = std::filesystem::path(path).extension();
+  if (extension == ".h5") {
+    H5Writer file(path);
+    write_trajectory(file, tr, scene);
+    file.commit();
+  } else if (extension == ".csv") {
+    const std::string temp = path + ".tmp-" + std::to_string(::getpid());
+    {
+      std::ofstream out(temp);
+      write_trajectory_csv(out, tr);
+      if (!out) {
+        std::remove(temp.c_str());
+        throw IoError("cannot write " + temp);
+      }
+    }
+    if (std::rename(temp.c_str(), path.c_str()) != 0) {
+      std::remove(temp.c_str());
+      throw IoError("cannot rename " + temp + " to " + path);
+    }
+  } else {
+    throw InputError("-o must name a .csv or .h5 file, got '" + path + "'");
   }
 }
 

@@ -68,6 +68,8 @@ void Moments::merge(const Moments& other) {
   n += other.n;
 }
 
+double Moments::mean_or_nan() const { return n > 0 ? mean : std::numeric_limits<double>::quiet_NaN(); }
+
 double Moments::variance() const {
   return n < 2 ? std::numeric_limits<double>::quiet_NaN() : m2 / static_cast<double>(n - 1);
 }
@@ -91,46 +93,14 @@ double batch_means_stderr(const std::vector<Moments>& batches) {
   return std::sqrt(B / (B - 1.0) * s) / static_cast<double>(pooled.n);
 }
 
-const char* to_string(Quantity q) {
-  switch (q) {
-    case Quantity::Length: return "length";
-    case Quantity::Height: return "height";
-    case Quantity::Duration: return "duration";
-    case Quantity::TakeoffAngle: return "takeoff_angle";
-    case Quantity::IncidenceAngle: return "incidence_angle";
-    case Quantity::CollisionAngle: return "collision_angle";
-    case Quantity::Velocity: return "velocity";
-  }
-  return "?";
-}
+const char* to_string(Quantity q) { return histogram_quantities()[static_cast<std::size_t>(q)].name; }
 
-const char* units_of(Quantity q) {
-  switch (q) {
-    case Quantity::Length:
-    case Quantity::Height: return "D";
-    case Quantity::Duration: return "s";
-    case Quantity::TakeoffAngle:
-    case Quantity::IncidenceAngle:
-    case Quantity::CollisionAngle: return "deg";
-    case Quantity::Velocity: return "u*";
-  }
-  return "?";
-}
+const char* units_of(Quantity q) { return histogram_quantities()[static_cast<std::size_t>(q)].units; }
 
 HistogramSpec histogram_spec(const Scene& scene, Quantity q) {
-  const auto it = scene.histograms.find(to_string(q));
-  if (it != scene.histograms.end()) return it->second;
-  switch (q) {
-    case Quantity::Length: return {0.0, 50.0, 100};
-    case Quantity::Height: return {0.0, 10.0, 100};
-    // In seconds, scaled by D/u* so that sand and gravel hops both fill the range.
-    case Quantity::Duration: return {0.0, 20.0 * scene.sediment.diameter / scene.flow.shear_velocity, 100};
-    case Quantity::TakeoffAngle:
-    case Quantity::IncidenceAngle:
-    case Quantity::CollisionAngle: return {0.0, 180.0, 180};
-    case Quantity::Velocity: return {0.0, 20.0, 100};
-  }
-  return {};
+  const HistogramQuantity& hq = histogram_quantities()[static_cast<std::size_t>(q)];
+  const auto it = scene.histograms.find(hq.name);
+  return it != scene.histograms.end() ? it->second : hq.defaults;
 }
 
 }  // namespace saltation

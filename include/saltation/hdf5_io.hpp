@@ -21,6 +21,12 @@ const std::vector<std::int64_t>& file_format_version();  // [1, 0]
 // Writes the whole ensemble layout into `file`; the caller commits.
 void write_ensemble(H5Writer& file, const EnsembleResult& result, const Scene& scene);
 
+// "<scene file's stem>.h5" in the current directory.
+std::string default_output_path(const std::string& scene_path);
+
+// A short text table of a run: mean +- stderr per quantity, outcomes, speed.
+std::string run_report(const EnsembleResult& result, const std::string& output);
+
 // The --json summary of a run: means, std, stderrs and n per quantity, outcomes, timing.
 Json ensemble_summary(const EnsembleResult& result);
 
@@ -28,6 +34,8 @@ Json ensemble_summary(const EnsembleResult& result);
 void write_trajectory(H5Writer& file, const Trajectory& trajectory, const Scene& scene);
 // Columns t,x,y,u,v,hop,kind in SI units; kind is "step" (a solver step) or "dense" (a dense-output sample).
 void write_trajectory_csv(std::ostream& out, const Trajectory& trajectory);
+// Writes FILE.h5 or FILE.csv (by extension; anything else is an InputError), leaving no partial file on failure.
+void save_trajectory(const std::string& path, const Trajectory& trajectory, const Scene& scene);
 // {"hops": [{length_D, height_D, duration_s, takeoff_deg, incidence_deg, collision_deg, outcome}, ...]}
 Json trajectory_summary(const Trajectory& trajectory);
 

@@ -39,6 +39,7 @@ struct Moments {
 
   void add(double x);
   void merge(const Moments& other);
+  double mean_or_nan() const;
   double variance() const;  // sample variance (n - 1), NaN for n < 2
   double std() const;
 };
@@ -48,14 +49,13 @@ struct Moments {
 // which is s/sqrt(B) for equal batch sizes. NaN when fewer than 2 batches hold data.
 double batch_means_stderr(const std::vector<Moments>& batches);
 
-// The recorded hop quantities, in the order of the output file.
+// The recorded hop quantities, in the order of histogram_quantities() (scene.hpp) and of the output file.
 enum class Quantity { Length, Height, Duration, TakeoffAngle, IncidenceAngle, CollisionAngle, Velocity };
 constexpr int kQuantityCount = 7;
 const char* to_string(Quantity q);  // the HDF5 / scene key: "length", "height", ...
 const char* units_of(Quantity q);   // "D", "s", "deg" or "u*"
 
-// The histogram a scene asks for, or the default for this quantity (README `output`):
-// length [0, 50) D, height [0, 10) D, duration [0, 20 D/u*) s, angles [0, 180) deg, velocity [0, 20) u*.
+// The histogram the scene asks for, or the quantity's default (a Scene built in code may leave it out).
 HistogramSpec histogram_spec(const Scene& scene, Quantity q);
 
 }  // namespace saltation

@@ -1,0 +1,68 @@
+// saltation run SCENE [-o OUT.h5] [--grains N] [--hops N] [--seed S] [--threads N] [--set k=v]... [--quiet] [--json]
+#include <unistd.h>
+
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "saltation/ensemble.hpp"
+#include "saltation/hdf5_io.hpp"
+#include "saltation/progress.hpp"
+#include "saltation/scene.hpp"
+
+namespace saltation::cli {
+
+void add_run_command(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::string output;
+    std::optional<std::int64_t> grains, hops, seed;
+    int threads = 0;
+    std::vector<std::string> overrides;
+    bool quiet = false;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "Run the ensemble of a scene and write its hop statistics to HDF5");
+  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  cmd->add_option("-o,--output", opt->output, "output HDF5 file (default: the scene's name with .h5)");
+  cmd->add_option("--grains", opt->grains, "override ensemble.grains");
+  cmd->add_option("--hops", opt->hops, "override ensemble.hops (recorded hops per grain)");
+  cmd->add_option("--seed", opt->seed, "override ensemble.seed");
+  cmd->add_option("--threads", opt->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("-q,--quiet", opt->quiet, "no progress line");
+  cmd->add_flag("--json", opt->json, "print a JSON summary on stdout");
+  cmd->callback([opt] {
+    // The shortcuts go through the scene's validation like any --set.
+    std::vector<std::string> overrides = opt->overrides;
+    if (opt->grains) overrides.push_back("ensemble.grains=" + std::to_string(*opt->grains));
+    if (opt->hops) overrides.push_back("ensemble.hops=" + std::to_string(*opt->hops));
+    if (opt->seed) overrides.push_back("ensemble.seed=" + std::to_string(*opt->seed));
+    const Scene scene = load_scene(opt->scene, overrides);
+    const std::string output = opt->output.empty() ? default_output_path(opt->scene) : opt->output;
+
+    const InterruptGuard interrupt;
+    H5Writer file(output);  // opened first: an unwritable path fails before the run
+    const std::uint64_t total = scene.ensemble.grains * (scene.ensemble.burn_in + scene.ensemble.hops);
+    std::optional<ProgressReporter> progress;
+    if (!opt->quiet && ::isatty(STDERR_FILENO)) progress.emplace(std::cerr, total);
+    RunOptions run;
+    run.threads = opt->threads;
+    run.progress = progress ? &*progress : nullptr;
+    run.cancel = &interrupt.flag();
+    const EnsembleResult result = run_ensemble(scene, run);
+    write_ensemble(file, result, scene);
+    file.commit();
+    if (opt->json)
+      std::cout << ensemble_summary(result).set("output", output).dump(2) << "\n";
+    else if (!opt->quiet)
+      std::cout << run_report(result, output);
+  });
+}
+
+}  // namespace saltation::cli

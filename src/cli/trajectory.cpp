@@ -1,0 +1,46 @@
+// saltation trajectory SCENE --takeoff U,V [--hops N] [--dense K] [-o FILE.csv|.h5] [--set k=v]... [--json]
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "saltation/ensemble.hpp"
+#include "saltation/hdf5_io.hpp"
+#include "saltation/scene.hpp"
+
+namespace saltation::cli {
+
+void add_trajectory_command(CLI::App& app) {
+  struct Options {
+    std::string scene;
+    std::vector<double> takeoff;
+    std::uint64_t hops = 1;
+    int dense = 4;
+    std::string output;
+    std::vector<std::string> overrides;
+    bool json = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "trajectory", "Follow one grain (seeded by ensemble.seed) and write its path at the solver steps");
+  cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
+  cmd->add_option("--takeoff", opt->takeoff, "takeoff velocity U,V in m/s")->required()->delimiter(',')->expected(2);
+  cmd->add_option("--hops", opt->hops, "hops to follow")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--dense", opt->dense, "dense-output samples per solver step")->check(CLI::Range(0, 1000));
+  cmd->add_option("-o,--output", opt->output, "FILE.csv or FILE.h5 (default: CSV on stdout, unless --json)");
+  cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--json", opt->json, "print the hops as JSON on stdout");
+  cmd->callback([opt] {
+    const Scene scene = load_scene(opt->scene, opt->overrides);
+    const Trajectory tr = trace_grain(scene, Vec2(opt->takeoff[0], opt->takeoff[1]), opt->hops, opt->dense);
+    if (!opt->output.empty())
+      save_trajectory(opt->output, tr, scene);
+    else if (!opt->json)
+      write_trajectory_csv(std::cout, tr);
+    if (opt->json) std::cout << trajectory_summary(tr).dump(2) << "\n";
+  });
+}
+
+}  // namespace saltation::cli
