@@ -136,6 +136,27 @@ ForceSelection select_forces(const Scene& s) {
   return sel;
 }
 
+BassetKernel basset_kernel() {
+  BassetKernel k{};
+  const double u0 = std::log(20.0), step = 1.0, norm = step / std::sqrt(pi);
+  for (std::size_t i = 0; i < BassetKernel::modes; ++i) {
+    const double u = u0 - step * static_cast<double>(i);
+    k.rate[i] = std::exp(u);
+    k.weight[i] = norm * std::exp(0.5 * u);
+  }
+  // Nodes below the slowest: pi^-1/2 int_{-inf}^{u_min - step/2} e^{u/2} du.
+  const double u_min = u0 - step * static_cast<double>(BassetKernel::modes - 1);
+  k.constant = 2.0 / std::sqrt(pi) * std::exp(0.5 * (u_min - 0.5 * step));
+  for (double u = u0 + step; u < 80.0; u += step) k.fast += norm * std::exp(-0.5 * u);  // w/lambda = norm e^{-u/2}
+  return k;
+}
+
+double basset_step_response(const BassetKernel& k, double t) {
+  double sum = k.constant * t + k.fast;
+  for (std::size_t i = 0; i < BassetKernel::modes; ++i) sum += k.weight[i] * -std::expm1(-k.rate[i] * t) / k.rate[i];
+  return sum;
+}
+
 std::vector<ForceTerm> force_terms(const Scene& scene) { return select_forces(scene).terms; }
 
 }  // namespace saltation

@@ -79,7 +79,11 @@ struct EnsembleSpec {
   std::array<double, 2> takeoff_velocity{2.0, 2.0};  // first hop and re-entrainment, in u*
 };
 
+// The flight integrator (docs/flight.md): the hand-written DP5(4) or odeint's dopri5, for benchmarks.
+enum class StepperKind { DormandPrince, OdeintDopri5 };
+
 struct IntegratorSpec {
+  StepperKind stepper = StepperKind::DormandPrince;
   double rtol = 1e-6;
   double atol = 1e-9;            // on the state scaled by D and u* (docs/model.md)
   std::uint64_t max_steps = 100000;   // per hop
