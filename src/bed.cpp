@@ -13,7 +13,7 @@ namespace saltation {
 namespace {
 constexpr double pi = boost::math::constants::pi<double>();
 constexpr double deg = pi / 180.0;
-// Neighbours on each side that can shadow a contact; farther ones never do (docs/model.md).
+// Neighbours on each side that can shadow a contact; farther ones never do (docs/collisions.md).
 constexpr int kNeighbours = 3;
 
 // Does the ray p + s u, s > 0, enter the open disc of radius r about c?
@@ -93,18 +93,21 @@ double alpha_max_eq13_corrected(double incidence) {
 
 void validate(const BedLaw& bed, const std::string& prefix) {
   validate(bed.contact, prefix);
-  if (!(bed.mass_ratio > 0.0))
-    throw InputError(prefix + "mass_ratio must be > 0 (inf allowed), got " + std::to_string(bed.mass_ratio));
-  if (!(bed.entrainment_limit >= 0.0 && std::isfinite(bed.entrainment_limit)))
-    throw InputError(prefix + "entrainment_limit must be >= 0 and finite, got " +
-                     std::to_string(bed.entrainment_limit));
+  check_mass(bed.mass_ratio, prefix + "mass_ratio", true);
+  check_entrainment_limit(bed.entrainment_limit, prefix + "entrainment_limit");
 }
 
-Rebound rebound(const Vec2& impact_velocity, double alpha, const BedLaw& bed) {
+void check_entrainment_limit(double limit, const std::string& key) {
+  if (!(limit >= 0.0 && std::isfinite(limit)))
+    throw InputError(key + " must be finite and >= 0, got " + std::to_string(limit));
+}
+
+Rebound rebound(const Vec2& impact_velocity, double alpha, const BedLaw& bed, Evaluation evaluation) {
   // Eq 11's n points from the grain (1) to the bed sphere (2): the angle alpha + pi.
   // The paper law is unchanged by flipping n and t together, so alpha's sense is immaterial.
   const double m1 = 1.0;
-  const CollisionOutcome c = collide(impact_velocity, Vec2::Zero(), m1, bed.mass_ratio * m1, alpha + pi, bed.contact);
+  const CollisionOutcome c =
+      collide(impact_velocity, Vec2::Zero(), m1, bed.mass_ratio * m1, alpha + pi, bed.contact, evaluation);
   Rebound r;
   r.velocity = c.v1;
   r.alpha = alpha;

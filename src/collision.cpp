@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <limits>
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
@@ -34,11 +36,31 @@ FrictionLaw parse_friction_law(const std::string& name, const std::string& key) 
 
 const char* to_string(FrictionLaw law) { return law == FrictionLaw::Paper ? "paper" : "coulomb"; }
 
+namespace {
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", x);
+  return buf;
+}
+}  // namespace
+
+void check_restitution(double e, const std::string& key) {
+  if (!(e >= 0.0 && e <= 1.0)) throw InputError(key + " must be in [0, 1], got " + number(e));
+}
+
+void check_friction(double f, const std::string& key) {
+  if (!(f >= 0.0 && std::isfinite(f))) throw InputError(key + " must be finite and >= 0, got " + number(f));
+}
+
+void check_mass(double m, const std::string& key, bool infinite_allowed) {
+  if (!(m > 0.0) || (!infinite_allowed && std::isinf(m)))
+    throw InputError(key + (infinite_allowed ? " must be > 0 (inf allowed), got " : " must be finite and > 0, got ") +
+                     number(m));
+}
+
 void validate(const ContactLaw& contact, const std::string& prefix) {
-  if (!(contact.restitution >= 0.0 && contact.restitution <= 1.0))
-    throw InputError(prefix + "restitution must be in [0, 1], got " + std::to_string(contact.restitution));
-  if (!(contact.friction >= 0.0 && std::isfinite(contact.friction)))
-    throw InputError(prefix + "friction must be >= 0 and finite, got " + std::to_string(contact.friction));
+  check_restitution(contact.restitution, prefix + "restitution");
+  check_friction(contact.friction, prefix + "friction");
 }
 
 double reduced_mass(double m1, double m2) {
@@ -81,10 +103,11 @@ CollisionOutcome apply_impulse(const Vec2& v1, const Vec2& v2, double m1, double
 }
 
 CollisionOutcome collide(const Vec2& v1, const Vec2& v2, double m1, double m2, double alpha,
-                         const ContactLaw& contact) {
+                         const ContactLaw& contact, Evaluation evaluation) {
   const bool approaching = contact_normal(alpha).dot(v1 - v2) > 0.0;
-  if (!approaching) return apply_impulse(v1, v2, m1, m2, Impulse{Vec2::Zero(), Vec2::Zero()}, false);
-  return apply_impulse(v1, v2, m1, m2, impulse_formula(v1, v2, m1, m2, alpha, contact), true);
+  if (!approaching && evaluation == Evaluation::Physical)
+    return apply_impulse(v1, v2, m1, m2, Impulse{Vec2::Zero(), Vec2::Zero()}, false);
+  return apply_impulse(v1, v2, m1, m2, impulse_formula(v1, v2, m1, m2, alpha, contact), approaching);
 }
 
 Vec2 mean_impulse_literal(const Vec2& v1, const Vec2& v2, double m1, double m2, const ContactLaw& contact) {
@@ -124,7 +147,9 @@ double alpha_of_max_normal_impulse(const Vec2& v1, const Vec2& v2) {
 }
 
 double mean_free_time(double volume_concentration, double diameter, double mean_relative_speed) {
-  if (volume_concentration <= 0.0 || mean_relative_speed <= 0.0) return std::numeric_limits<double>::infinity();
+  if (!(diameter > 0.0) || !(volume_concentration >= 0.0) || !(mean_relative_speed >= 0.0))
+    throw std::domain_error("mean_free_time needs D > 0, C >= 0 and |V| >= 0");
+  if (volume_concentration == 0.0 || mean_relative_speed == 0.0) return std::numeric_limits<double>::infinity();
   const double number_concentration = volume_concentration / (pi * diameter * diameter * diameter / 6.0);
   return 1.0 / (number_concentration * pi * diameter * diameter * mean_relative_speed);  // eq 2
 }
