@@ -1,5 +1,6 @@
 #include "saltation/scene.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -38,8 +39,10 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 std::string fmt(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // At least as many digits as the integer part has, so 1000 prints as 1000, not 1e+03.
+  const int integer_digits = std::abs(v) >= 1.0 ? static_cast<int>(std::floor(std::log10(std::abs(v)))) + 1 : 1;
   char buf[40];
-  for (int precision = 1; precision <= 17; ++precision) {
+  for (int precision = std::min(integer_digits, 17); precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, v);
     if (std::strtod(buf, nullptr) == v) break;
   }
@@ -435,6 +438,8 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
 
   Reader in(sections["integrator"], "integrator", origins);
   IntegratorSpec& it = s.integrator;
+  it.stepper = in.choice("stepper", it.stepper,
+                         {{"dormand-prince", StepperKind::DormandPrince}, {"odeint-dopri5", StepperKind::OdeintDopri5}});
   it.rtol = in.number("rtol", it.rtol, open(0.0, 0.1));
   it.atol = in.number("atol", it.atol, open(0.0, 1.0));
   it.max_steps = static_cast<std::uint64_t>(in.integer("max_steps", static_cast<std::int64_t>(it.max_steps), 1, i64max));
