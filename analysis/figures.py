@@ -157,9 +157,11 @@ def fig10(data, out):
                     ylabel="takeoff angle [deg]")
     for th in FIG10_INCIDENCES:
         t = load_table(f"{data}/fig10_in{th}.csv")
-        line, = ax.plot(t["alpha_deg"], t["takeoff_deg"], lw=0.8, label=f"Theta_in = {th}")
+        takeoff = t["takeoff_deg"].copy()
+        takeoff[1:][np.abs(np.diff(takeoff)) > 180.0] = np.nan  # break the line where atan2 wraps
+        line, = ax.plot(t["alpha_deg"], takeoff, lw=0.8, label=f"Theta_in = {th}")
         adm = t["admissible"] > 0.5
-        ax.plot(t["alpha_deg"][adm], t["takeoff_deg"][adm], lw=2.5, color=line.get_color())
+        ax.plot(t["alpha_deg"][adm], takeoff[adm], lw=2.5, color=line.get_color())
     ax.set_ylim(-180, 180)
     ax.legend(fontsize=8)
     _save(fig, out)

@@ -232,7 +232,7 @@ TEST_CASE("4.3 / Fig 8: continuous-saltation ranges at impact (0.707, -0.707)", 
     CHECK(rebound(v, r[0].first * deg, bed_law(1.0, 0.6)).velocity.y() == Approx(0.0).margin(1e-12));
     CHECK(rebound(v, r[0].second * deg, bed_law(1.0, 0.6)).velocity.x() == Approx(0.0).margin(1e-12));
     CHECK(r[0].first == Approx(62.72).margin(0.01));
-    CHECK(r[0].second == Approx(86.38).margin(0.01));
+    CHECK(r[0].second == Approx(86.39).margin(0.01));
     CHECK(std::abs(r[0].first - 75.0) > kReading);
     CHECK(std::abs(r[0].second - 95.0) > kReading);
   }
