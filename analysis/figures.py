@@ -93,8 +93,8 @@ def fig07(data, out):
     th = np.array([r["incidence_deg"] for r in rows])
     fig, ax = _axes("Fig 7: admissible collision angles on a packed bed", xlabel="incidence angle [deg]",
                     ylabel="collision angle alpha [deg]")
-    ax.plot(th, [r["alpha_min_deg"] for r in rows], "b-", label="alpha_min (ray construction)")
-    ax.plot(th, [r["alpha_max_deg"] for r in rows], "r-", label="alpha_max (ray construction)")
+    ax.plot(th, [r["alpha_min_deg"] for r in rows], "b-", label="alpha_min (geometry)")
+    ax.plot(th, [r["alpha_max_deg"] for r in rows], "r-", label="alpha_max (geometry)")
     eq13 = [r for r in rows if "alpha_max_eq13_printed_deg" in r]
     if eq13:
         t13 = [r["incidence_deg"] for r in eq13]
