@@ -13,7 +13,7 @@ fi
 run_json() {
   local dest=$1
   shift
-  "$bin" "$@" > "$dest.tmp"
+  "$bin" "$@" > "$dest.tmp" || { local rc=$?; rm -f "$dest.tmp"; return "$rc"; }
   mv "$dest.tmp" "$dest"
 }
 
