@@ -215,6 +215,7 @@ std::string H5Reader::string_attribute(const std::string& object, const std::str
   std::string value(size, '\0');
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem, size);
+  H5Tset_cset(mem, H5Tget_cset(type));  // ASCII <-> UTF-8 has no HDF5 conversion
   check(H5Aread(attr, mem, value.data()), "read attribute " + name);
   while (!value.empty() && value.back() == '\0') value.pop_back();
   return value;
