@@ -7,6 +7,7 @@
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "saltation/errors.hpp"
+#include "saltation/table.hpp"
 
 namespace saltation {
 
@@ -99,7 +100,7 @@ void validate(const BedLaw& bed, const std::string& prefix) {
 
 void check_entrainment_limit(double limit, const std::string& key) {
   if (!(limit >= 0.0 && std::isfinite(limit)))
-    throw InputError(key + " must be finite and >= 0, got " + std::to_string(limit));
+    throw InputError(key + " must be finite and >= 0, got " + format_number(limit));
 }
 
 Rebound rebound(const Vec2& impact_velocity, double alpha, const BedLaw& bed, Evaluation evaluation) {

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <limits>
 #include <boost/math/constants/constants.hpp>
 #include <boost/math/quadrature/gauss_kronrod.hpp>
 
 #include "saltation/errors.hpp"
+#include "saltation/table.hpp"
 
 namespace saltation {
 
@@ -36,26 +36,18 @@ FrictionLaw parse_friction_law(const std::string& name, const std::string& key) 
 
 const char* to_string(FrictionLaw law) { return law == FrictionLaw::Paper ? "paper" : "coulomb"; }
 
-namespace {
-std::string number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", x);
-  return buf;
-}
-}  // namespace
-
 void check_restitution(double e, const std::string& key) {
-  if (!(e >= 0.0 && e <= 1.0)) throw InputError(key + " must be in [0, 1], got " + number(e));
+  if (!(e >= 0.0 && e <= 1.0)) throw InputError(key + " must be in [0, 1], got " + format_number(e));
 }
 
 void check_friction(double f, const std::string& key) {
-  if (!(f >= 0.0 && std::isfinite(f))) throw InputError(key + " must be finite and >= 0, got " + number(f));
+  if (!(f >= 0.0 && std::isfinite(f))) throw InputError(key + " must be finite and >= 0, got " + format_number(f));
 }
 
 void check_mass(double m, const std::string& key, bool infinite_allowed) {
   if (!(m > 0.0) || (!infinite_allowed && std::isinf(m)))
     throw InputError(key + (infinite_allowed ? " must be > 0 (inf allowed), got " : " must be finite and > 0, got ") +
-                     number(m));
+                     format_number(m));
 }
 
 void validate(const ContactLaw& contact, const std::string& prefix) {

@@ -45,7 +45,7 @@ Vec2 parse_vec2(const std::string& text, const std::string& key) {
 
 void check_sweep_step(double step_deg, const std::string& key) {
   if (!(step_deg >= 1e-3 && step_deg <= 180.0))
-    throw InputError(key + " must be in [0.001, 180] deg, got " + std::to_string(step_deg));
+    throw InputError(key + " must be in [0.001, 180] deg, got " + format_number(step_deg));
 }
 
 std::vector<double> sweep_angles_deg(double step_deg) {
@@ -109,12 +109,12 @@ void validate(const BedSweep& s) {
   if (s.incidence_deg.has_value() == s.velocity.has_value())
     throw InputError("bed needs exactly one of --incidence DEG or --velocity X,Y");
   if (s.incidence_deg && !(*s.incidence_deg > 0.0 && *s.incidence_deg < 90.0))
-    throw InputError("--incidence must be in (0, 90) deg, got " + std::to_string(*s.incidence_deg));
+    throw InputError("--incidence must be in (0, 90) deg, got " + format_number(*s.incidence_deg));
   if (s.velocity) {
     const double theta = incidence_angle(*s.velocity) / deg;
     if (!std::isfinite(s.velocity->x()) || !std::isfinite(s.velocity->y()) || !(theta > 0.0 && theta < 90.0))
       throw InputError("--velocity must point down and downstream (incidence atan2(-v_y, v_x) in (0, 90) deg), got " +
-                       std::to_string(s.velocity->x()) + "," + std::to_string(s.velocity->y()));
+                       format_number(s.velocity->x()) + "," + format_number(s.velocity->y()));
   }
   check_restitution(s.bed.contact.restitution, "--e");
   check_friction(s.bed.contact.friction, "--f");

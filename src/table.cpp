@@ -48,6 +48,12 @@ void write_h5_file(const Table& table, const TableMetadata& meta, const std::str
 }
 }  // namespace
 
+std::string format_number(double x) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, x + 0.0);  // + 0.0 turns -0 into 0
+  return std::string(buf, res.ptr);
+}
+
 Table::Table(std::vector<std::string> columns) : names_(std::move(columns)), values_(names_.size()) {}
 
 void Table::add_row(const std::vector<double>& row) {
@@ -64,13 +70,8 @@ const std::vector<double>& Table::column(const std::string& name) const {
 void Table::write_csv(std::ostream& out) const {
   for (std::size_t c = 0; c < names_.size(); ++c) out << (c ? "," : "") << names_[c];
   out << '\n';
-  char buf[32];
   for (std::size_t r = 0; r < rows(); ++r) {
-    for (std::size_t c = 0; c < names_.size(); ++c) {
-      const auto res = std::to_chars(buf, buf + sizeof buf, values_[c][r]);
-      if (c) out << ',';
-      out.write(buf, res.ptr - buf);
-    }
+    for (std::size_t c = 0; c < names_.size(); ++c) out << (c ? "," : "") << format_number(values_[c][r]);
     out << '\n';
   }
 }

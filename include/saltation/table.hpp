@@ -9,6 +9,9 @@
 
 namespace saltation {
 
+// The shortest decimal form that reads back as x ("0" for -0); used by the CSV writer and messages.
+std::string format_number(double x);
+
 class Table {
  public:
   explicit Table(std::vector<std::string> columns);
