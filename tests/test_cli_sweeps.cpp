@@ -56,14 +56,18 @@ std::vector<double> fields(const std::string& line) {
   return out;
 }
 
-// All numbers following "key": in a JSON text, in order.
+// All numbers in the value of "key" in a JSON text, in order.
 std::vector<double> json_numbers(const std::string& json, const std::string& key) {
   const auto at = json.find("\"" + key + "\"");
   REQUIRE(at != std::string::npos);
-  const auto colon = json.find(':', at);
-  const auto end = json.find_first_of("]}\"", json[json.find_first_not_of(" \n", colon + 1)] == '[' ?
-                                                   json.find(key == "continuous_ranges_deg" ? "]\n  ]" : "]", colon) : colon + 1);
-  const std::string body = json.substr(colon + 1, end - colon);
+  std::size_t end = json.find(':', at) + 1;
+  for (int depth = 0; end < json.size(); ++end) {
+    const char c = json[end];
+    if (c == '[') ++depth;
+    if (c == ']') --depth;
+    if (depth == 0 && (c == ',' || c == '}')) break;
+  }
+  const std::string body = json.substr(at + key.size() + 2, end - at - key.size() - 2);
   std::vector<double> out;
   const std::regex number(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
   for (auto it = std::sregex_iterator(body.begin(), body.end(), number); it != std::sregex_iterator(); ++it)
