@@ -251,6 +251,20 @@ TEST_CASE("measure: energy gain of the paper law over random collisions", "[.][m
   }
 }
 
+TEST_CASE("the formulas at a non-approaching alpha give the physical impulse at alpha + pi", "[collision][eq15]") {
+  // Why eq 15 taken literally over [0, pi] is the uniform mean over all contact directions.
+  Engine rng = make_stream(22, 0);
+  for (int i = 0; i < kCases; ++i) {
+    const Case c = random_case(rng, i % 2 ? FrictionLaw::Paper : FrictionLaw::Coulomb);
+    const double a = contact_normal(c.alpha).dot(c.v1 - c.v2) > 0.0 ? c.alpha + pi : c.alpha;
+    const Impulse lit = impulse_formula(c.v1, c.v2, c.m1, c.m2, a, c.contact);
+    const Impulse phys = collide(c.v1, c.v2, c.m1, c.m2, a + pi, c.contact).impulse;
+    const double scale = c.m1 * c.m2 / (c.m1 + c.m2) * (c.v1 - c.v2).norm() * (1 + c.contact.friction);
+    REQUIRE((lit.total - phys.total).norm() <= 1e-12 * scale);
+    REQUIRE((lit.normal - phys.normal).norm() <= 1e-12 * scale);
+  }
+}
+
 TEST_CASE("eq 15: the literal quadrature equals its closed form", "[collision][eq15]") {
   Engine rng = make_stream(20, 0);
   for (int i = 0; i < 200; ++i) {
