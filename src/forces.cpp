@@ -16,6 +16,12 @@ constexpr double infinity = std::numeric_limits<double>::infinity();
 // C_D Re^2, finite at Re = 0, so the settling root can be bracketed from 0.
 double drag_times_re2(DragLaw law, double re) { return re > 0.0 ? drag_coefficient(law, re) * re * re : 0.0; }
 
+// Drag over Stokes drag, C_D Re / 24, at the settling Reynolds number (1 in the Stokes limit).
+double drag_correction(const Scene& s) {
+  const double re = std::abs(settling_velocity(s)) * s.sediment.diameter / s.fluid.kinematic_viscosity;
+  return re > 0.0 ? drag_coefficient(s.forces.drag, re) * re / 24.0 : 1.0;
+}
+
 std::string fmt(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3g", v);
@@ -39,21 +45,21 @@ double settling_velocity(const Scene& s) {
   const double D = s.sediment.diameter, nu = s.fluid.kinematic_viscosity;
   const double R = s.sediment.density / s.fluid.density - 1.0;
   // Weight = drag:  C_D(Re) Re^2 = (4/3) R g D^3 / nu^2; C_D >= 24/Re bounds Re by the Stokes root.
-  const double target = 4.0 / 3.0 * R * s.fluid.gravity * D * D * D / (nu * nu);
+  // A grain lighter than the fluid rises: same balance with |R|, negative sign.
+  const double target = 4.0 / 3.0 * std::abs(R) * s.fluid.gravity * D * D * D / (nu * nu);
   const double re_stokes = target / 24.0;
-  if (s.forces.drag == DragLaw::Stokes) return re_stokes * nu / D;
+  if (s.forces.drag == DragLaw::Stokes || target == 0.0) return std::copysign(re_stokes * nu / D, R);
   const auto f = [&](double re) { return drag_times_re2(s.forces.drag, re) - target; };
   std::uintmax_t iters = 200;
   const auto root = boost::math::tools::toms748_solve(f, 0.0, re_stokes, -target, f(re_stokes),
                                                       boost::math::tools::eps_tolerance<double>(52), iters);
-  return 0.5 * (root.first + root.second) * nu / D;
+  return std::copysign(0.5 * (root.first + root.second) * nu / D, R);
 }
 
 double response_time(const Scene& s) {
   if (s.forces.drag == DragLaw::None) return infinity;
   const double D = s.sediment.diameter, nu = s.fluid.kinematic_viscosity;
-  const double re = settling_velocity(s) * D / nu;
-  const double correction = drag_coefficient(s.forces.drag, re) * re / 24.0;  // drag / Stokes drag
+  const double correction = drag_correction(s);
   const double density_ratio = s.sediment.density / s.fluid.density + s.forces.added_mass_coefficient;
   return density_ratio * D * D / (18.0 * nu * correction);
 }
@@ -69,9 +75,7 @@ double basset_drag_ratio(const Scene& s) {
   // F_B ~ (3/2) D^2 sqrt(pi rho mu) w / sqrt(T) against F_D = 3 pi mu D w f, with T = t_r:
   // ratio = D / (2 f sqrt(pi nu t_r)), f = C_D Re / 24 at the settling Reynolds number.
   const double D = s.sediment.diameter, nu = s.fluid.kinematic_viscosity;
-  const double re = settling_velocity(s) * D / nu;
-  const double correction = drag_coefficient(s.forces.drag, re) * re / 24.0;
-  return D / (2.0 * correction * std::sqrt(pi * nu * response_time(s)));
+  return D / (2.0 * drag_correction(s) * std::sqrt(pi * nu * response_time(s)));
 }
 
 ForceSelection select_forces(const Scene& s) {

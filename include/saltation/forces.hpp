@@ -34,7 +34,7 @@ constexpr double basset_auto_threshold = 0.1;
 // The fast modes relax within 1/rate_0 and are folded in as z_k = (du_r/dt) / rate_k, an extra
 // added mass `fast`; the slowest part of the integral becomes the constant (a mode of rate 0).
 struct BassetKernel {
-  static constexpr std::size_t modes = 10;
+  static constexpr std::size_t modes = 12;
   std::array<double, modes> rate;    // lambda_k, decreasing from 20 by factors e
   std::array<double, modes> weight;  // w_k
   double constant;                   // weight of the rate-0 mode
