@@ -100,8 +100,7 @@ std::string check_report(const Scene& scene, const std::string& origin) {
   std::string out = origin + ": valid\n\nDerived quantities\n";
   char line[200];
   for (const Row& r : rows(d)) {
-    std::snprintf(line, sizeof line, "  %-11s %-12s %-4s  %s\n", r.symbol, number(r.value).c_str(), r.unit,
-                  r.meaning);
+    std::snprintf(line, sizeof line, "  %-11s %-12s %-4s  %s\n", r.symbol, number(r.value).c_str(), r.unit, r.meaning);
     out += line;
   }
   out += std::string("  regime      ") + to_string(d.regime) +

@@ -1,20 +1,18 @@
 #include "saltation/scene.hpp"
 
-#include <algorithm>
+#include <toml++/toml.h>
+
 #include <cctype>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <initializer_list>
 #include <limits>
 #include <sstream>
 #include <utility>
 
-#include <toml++/toml.h>
-
 #include "saltation/derived.hpp"
 #include "saltation/errors.hpp"
+#include "saltation/table.hpp"
 
 namespace saltation {
 
@@ -35,32 +33,28 @@ namespace {
 
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-// Shortest text that reads back as the same double ("-1", "0.1", "2.5e-05").
-std::string fmt(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  // At least as many digits as the integer part has, so 1000 prints as 1000, not 1e+03.
-  const int integer_digits = std::abs(v) >= 1.0 ? static_cast<int>(std::floor(std::log10(std::abs(v)))) + 1 : 1;
-  char buf[40];
-  for (int precision = std::min(integer_digits, 17); precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
-
 std::string type_name(toml::node_type t) {
   switch (t) {
-    case toml::node_type::table: return "table";
-    case toml::node_type::array: return "array";
-    case toml::node_type::string: return "string";
-    case toml::node_type::integer: return "integer";
-    case toml::node_type::floating_point: return "float";
-    case toml::node_type::boolean: return "boolean";
-    case toml::node_type::date: return "date";
-    case toml::node_type::time: return "time";
-    case toml::node_type::date_time: return "date-time";
-    case toml::node_type::none: break;
+    case toml::node_type::table:
+      return "table";
+    case toml::node_type::array:
+      return "array";
+    case toml::node_type::string:
+      return "string";
+    case toml::node_type::integer:
+      return "integer";
+    case toml::node_type::floating_point:
+      return "float";
+    case toml::node_type::boolean:
+      return "boolean";
+    case toml::node_type::date:
+      return "date";
+    case toml::node_type::time:
+      return "time";
+    case toml::node_type::date_time:
+      return "date-time";
+    case toml::node_type::none:
+      break;
   }
   return "nothing";
 }
@@ -71,7 +65,7 @@ std::string describe(const toml::node& n) {
   if (const auto* s = n.as_string()) {
     text = "'" + s->get() + "'";
   } else if (const auto* f = n.as_floating_point()) {
-    text = fmt(f->get());
+    text = format_number(f->get());
   } else if (const auto* i = n.as_integer()) {
     text = std::to_string(i->get());
   } else if (const auto* b = n.as_boolean()) {
@@ -85,13 +79,12 @@ struct Range {
   double lo = -inf, hi = inf;
   bool lo_open = false, hi_open = false;
 
-  bool contains(double v) const {
-    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi); }
   std::string text() const {
-    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + fmt(lo);
-    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + fmt(hi);
-    return std::string("in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+    if (hi == inf) return std::string(lo_open ? "> " : ">= ") + format_number(lo);
+    if (lo == -inf) return std::string(hi_open ? "< " : "<= ") + format_number(hi);
+    return std::string("in ") + (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+           (hi_open ? ")" : "]");
   }
 };
 Range any() { return {}; }
@@ -237,8 +230,8 @@ class Reader {
   }
 
   double checked(const std::string& name, double v, const Range& range) const {
-    if (!std::isfinite(v)) fail(name, key(name) + " must be a finite number, got " + fmt(v));
-    if (!range.contains(v)) fail(name, key(name) + " must be " + range.text() + ", got " + fmt(v));
+    if (!std::isfinite(v)) fail(name, key(name) + " must be a finite number, got " + format_number(v));
+    if (!range.contains(v)) fail(name, key(name) + " must be " + range.text() + ", got " + format_number(v));
     return v;
   }
 
@@ -315,8 +308,7 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
 
 }  // namespace
 
-Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& overrides,
-                  const std::string& origin) {
+Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& overrides, const std::string& origin) {
   toml::table doc;
   try {
     doc = toml::parse(std::string_view(toml_text), std::string_view(origin));
@@ -332,8 +324,8 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
   // Sections first, so that a misspelt section is reported before the defaults it hides.
   Reader root(&doc, "", origins);
   std::map<std::string, const toml::table*> sections;
-  for (const char* name : {"sediment", "fluid", "flow", "forces", "bed", "grain_collisions", "ensemble", "integrator",
-                           "histograms"})
+  for (const char* name :
+       {"sediment", "fluid", "flow", "forces", "bed", "grain_collisions", "ensemble", "integrator", "histograms"})
     sections[name] = root.table(name);
   root.finish();
 
@@ -348,15 +340,16 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
   s.fluid.gravity = fl.number("gravity", s.fluid.gravity, positive());
   fl.finish();
   if (!(s.sediment.density > s.fluid.density))
-    sed.fail("density", "sediment.density must be > fluid.density = " + fmt(s.fluid.density) + ", got " +
-                            fmt(s.sediment.density));
+    sed.fail("density", "sediment.density must be > fluid.density = " + format_number(s.fluid.density) + ", got " +
+                            format_number(s.sediment.density));
 
   const double D = s.sediment.diameter;
   const double R = submerged_specific_gravity(s.sediment.density, s.fluid.density);
   const double g = s.fluid.gravity;
 
   Reader flow(sections["flow"], "flow", origins);
-  s.flow.profile = flow.choice("profile", s.flow.profile, {{"log-law", Profile::LogLaw}, {"uniform", Profile::Uniform}});
+  s.flow.profile =
+      flow.choice("profile", s.flow.profile, {{"log-law", Profile::LogLaw}, {"uniform", Profile::Uniform}});
   const auto velocity = flow.optional_number("velocity", non_negative());
   const auto shear_velocity = flow.optional_number("shear_velocity", positive());
   s.flow.transport_stage = flow.optional_number("transport_stage", positive());
@@ -385,23 +378,25 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
   s.flow.roughness_height = roughness.value_or(D);
   s.flow.zero_plane_depth = zero_plane.value_or(0.25 * s.flow.roughness_height);
   if (!(s.flow.depth > D))
-    flow.fail("depth", "flow.depth must be > sediment.diameter = " + fmt(D) + ", got " + fmt(s.flow.depth));
+    flow.fail("depth",
+              "flow.depth must be > sediment.diameter = " + format_number(D) + ", got " + format_number(s.flow.depth));
   if (!(s.flow.zero_plane_depth < s.flow.depth))
-    flow.fail("zero_plane_depth", "flow.zero_plane_depth must be < flow.depth = " + fmt(s.flow.depth) + ", got " +
-                                      fmt(s.flow.zero_plane_depth));
+    flow.fail("zero_plane_depth", "flow.zero_plane_depth must be < flow.depth = " + format_number(s.flow.depth) +
+                                      ", got " + format_number(s.flow.zero_plane_depth));
 
   Reader fo(sections["forces"], "forces", origins);
   s.forces.drag = fo.choice("drag", s.forces.drag,
                             {{"standard", DragLaw::Standard}, {"stokes", DragLaw::Stokes}, {"none", DragLaw::None}});
   s.forces.lift = fo.choice("lift", s.forces.lift, {{"wiberg-smith", LiftLaw::WibergSmith}, {"none", LiftLaw::None}});
   s.forces.lift_coefficient = fo.number("lift_coefficient", s.forces.lift_coefficient, non_negative());
-  s.forces.added_mass_coefficient = fo.number("added_mass_coefficient", s.forces.added_mass_coefficient, non_negative());
+  s.forces.added_mass_coefficient =
+      fo.number("added_mass_coefficient", s.forces.added_mass_coefficient, non_negative());
   s.forces.basset = fo.choice("basset", s.forces.basset,
                               {{"off", BassetMode::Off}, {"on", BassetMode::On}, {"auto", BassetMode::Auto}});
   fo.finish();
 
-  const std::initializer_list<std::pair<const char*, FrictionLaw>> friction_laws = {
-      {"paper", FrictionLaw::Paper}, {"coulomb", FrictionLaw::Coulomb}};
+  const std::initializer_list<std::pair<const char*, FrictionLaw>> friction_laws = {{"paper", FrictionLaw::Paper},
+                                                                                    {"coulomb", FrictionLaw::Coulomb}};
   Reader bed(sections["bed"], "bed", origins);
   BedLaw& law = s.bed.law;
   law.contact.restitution = bed.number("restitution", law.contact.restitution, closed(0.0, 1.0));
@@ -438,11 +433,13 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
 
   Reader in(sections["integrator"], "integrator", origins);
   IntegratorSpec& it = s.integrator;
-  it.stepper = in.choice("stepper", it.stepper,
-                         {{"dormand-prince", StepperKind::DormandPrince}, {"odeint-dopri5", StepperKind::OdeintDopri5}});
+  it.stepper =
+      in.choice("stepper", it.stepper,
+                {{"dormand-prince", StepperKind::DormandPrince}, {"odeint-dopri5", StepperKind::OdeintDopri5}});
   it.rtol = in.number("rtol", it.rtol, open(0.0, 0.1));
   it.atol = in.number("atol", it.atol, open(0.0, 1.0));
-  it.max_steps = static_cast<std::uint64_t>(in.integer("max_steps", static_cast<std::int64_t>(it.max_steps), 1, i64max));
+  it.max_steps =
+      static_cast<std::uint64_t>(in.integer("max_steps", static_cast<std::int64_t>(it.max_steps), 1, i64max));
   it.max_hop_time = in.number("max_hop_time", it.max_hop_time, positive());
   in.finish();
 
@@ -460,7 +457,8 @@ Scene parse_scene(const std::string& toml_text, const std::vector<std::string>& 
     spec.bins = static_cast<std::uint32_t>(h.integer("bins", spec.bins, 1, 1000000));
     h.finish();
     if (!(spec.max > spec.min))
-      h.fail("max", h.key("max") + " must be > " + h.key("min") + " = " + fmt(spec.min) + ", got " + fmt(spec.max));
+      h.fail("max", h.key("max") + " must be > " + h.key("min") + " = " + format_number(spec.min) + ", got " +
+                        format_number(spec.max));
     s.histograms[name] = spec;
   }
 

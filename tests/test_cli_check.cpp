@@ -1,7 +1,6 @@
-#include <catch2/catch.hpp>
-
 #include <sys/wait.h>
 
+#include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -61,8 +60,8 @@ TEST_CASE("saltation check --json prints one object", "[cli][check]") {
   REQUIRE(first != std::string::npos);
   CHECK(r.out[first] == '{');
   CHECK(r.out[last] == '}');
-  for (const char* f : {"\"valid\": true", "\"transport_stage\": 2.5", "\"settling_velocity_m_s\"", "\"regime\"",
-                        "\"force_terms\""})
+  for (const char* f :
+       {"\"valid\": true", "\"transport_stage\": 2.5", "\"settling_velocity_m_s\"", "\"regime\"", "\"force_terms\""})
     CHECK_THAT(r.out, Catch::Contains(f));
 }
 

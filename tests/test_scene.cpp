@@ -1,5 +1,4 @@
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -151,9 +150,9 @@ TEST_CASE("defaults that follow from other keys", "[scene]") {
   const double D = 0.5e-3;
   CHECK(s.sediment.diameter == D);
   CHECK(s.flow.profile == Profile::LogLaw);
-  CHECK(s.flow.roughness_height == D);                // k_s = D
+  CHECK(s.flow.roughness_height == D);                 // k_s = D
   CHECK(s.flow.zero_plane_depth == Approx(0.25 * D));  // 0.25 k_s
-  CHECK(s.grain_collisions.relative_speed == 0.03);   // u*
+  CHECK(s.grain_collisions.relative_speed == 0.03);    // u*
   CHECK(s.flow.critical_shields_from_curve);
   // Soulsby-Whitehouse at D* = 12.648 (hand computation)
   CHECK(s.flow.critical_shields == Approx(0.030836731253409588).epsilon(1e-12));
@@ -206,16 +205,17 @@ TEST_CASE("wrong types name the key and the expected type", "[scene]") {
               {"ensemble.takeoff_velocity must be an array of 2 numbers"});
   check_error(minimal + "[ensemble]\ntakeoff_velocity = [1, \"x\"]\n", {},
               {"ensemble.takeoff_velocity[1] must be a number"});
-  check_error(minimal + "[forces]\ndrag = 3\n", {}, {"forces.drag must be one of standard, stokes, none; got integer 3"});
+  check_error(minimal + "[forces]\ndrag = 3\n", {},
+              {"forces.drag must be one of standard, stokes, none; got integer 3"});
 }
 
 TEST_CASE("out-of-range and non-finite values name the key and the range", "[scene]") {
-  CHECK(error_of("[sediment]\ndiameter = -1\n" + minimal) ==
-        "t.toml:2: sediment.diameter must be > 0, got -1");
+  CHECK(error_of("[sediment]\ndiameter = -1\n" + minimal) == "t.toml:2: sediment.diameter must be > 0, got -1");
   check_error("[sediment]\ndiameter = nan\n" + minimal, {}, {"sediment.diameter must be a finite number, got nan"});
   check_error("[sediment]\ndiameter = inf\n" + minimal, {}, {"sediment.diameter must be a finite number, got inf"});
-  check_error("[sediment]\ndensity = 900\n" + minimal, {}, {"sediment.density must be > fluid.density = 1000, got 900"});
-  check_error(minimal + "depth = 0.4e-3\n", {}, {"flow.depth must be > sediment.diameter = 0.0005, got 0.0004"});
+  check_error("[sediment]\ndensity = 900\n" + minimal, {},
+              {"sediment.density must be > fluid.density = 1000, got 900"});
+  check_error(minimal + "depth = 0.4e-3\n", {}, {"flow.depth must be > sediment.diameter = 5e-04, got 4e-04"});
   check_error(minimal + "[integrator]\nrtol = 0.2\n", {}, {"integrator.rtol must be in (0, 0.1), got 0.2"});
   check_error(minimal + "[integrator]\nrtol = 0\n", {}, {"integrator.rtol must be in (0, 0.1), got 0"});
   check_error(minimal + "[integrator]\nmax_steps = 0\n", {}, {"integrator.max_steps must be >= 1, got 0"});
@@ -232,7 +232,8 @@ TEST_CASE("out-of-range and non-finite values name the key and the range", "[sce
               {"ensemble.takeoff_velocity[1] must be > 0, got 0"});
   check_error(minimal + "[histograms.height]\nmin = 5\nmax = 5\n", {},
               {"histograms.height.max must be > histograms.height.min = 5, got 5"});
-  check_error(minimal + "[histograms.height]\nbins = 0\n", {}, {"histograms.height.bins must be in [1, 1000000], got 0"});
+  check_error(minimal + "[histograms.height]\nbins = 0\n", {},
+              {"histograms.height.bins must be in [1, 1000000], got 0"});
 }
 
 TEST_CASE("flow consistency: exactly one of u* and the stage, and the uniform velocity", "[scene]") {
@@ -240,7 +241,8 @@ TEST_CASE("flow consistency: exactly one of u* and the stage, and the uniform ve
   check_error("[flow]\nshear_velocity = 0.02\ntransport_stage = 2\n", {}, {"exactly one of", "both"});
   check_error(minimal + "profile = \"uniform\"\n", {}, {"flow.velocity (m/s) is required"});
   check_error(minimal + "velocity = 0.3\n", {}, {"flow.velocity applies only to flow.profile = \"uniform\""});
-  check_error(minimal + "profile = \"log law\"\n", {}, {"flow.profile must be one of log-law, uniform; got string 'log law'"});
+  check_error(minimal + "profile = \"log law\"\n", {},
+              {"flow.profile must be one of log-law, uniform; got string 'log law'"});
 }
 
 TEST_CASE("enum keys list their allowed values", "[scene]") {
@@ -263,14 +265,14 @@ TEST_CASE("malformed TOML reports the line", "[scene]") {
 
 TEST_CASE("--set overrides any key before validation", "[scene]") {
   const std::string bad = "[sediment]\ndiameter = -1\n" + minimal;
-  const Scene s = parse_scene(bad, {"sediment.diameter=1e-3",          // fixes the file's invalid value
-                                    "flow.profile=uniform",            // bare enum word
-                                    "flow.velocity=0.25",              // new key
-                                    "forces.drag=\"stokes\"",          // quoted string
-                                    "bed.mass_ratio=inf",              // TOML inf
+  const Scene s = parse_scene(bad, {"sediment.diameter=1e-3",            // fixes the file's invalid value
+                                    "flow.profile=uniform",              // bare enum word
+                                    "flow.velocity=0.25",                // new key
+                                    "forces.drag=\"stokes\"",            // quoted string
+                                    "bed.mass_ratio=inf",                // TOML inf
                                     "ensemble.takeoff_velocity=[4, 1]",  // array
-                                    "ensemble.grains = 17",            // spaces around '='
-                                    "histograms.length.max=80",        // a new nested table
+                                    "ensemble.grains = 17",              // spaces around '='
+                                    "histograms.length.max=80",          // a new nested table
                                     "grain_collisions.mode=mean-force"});
   CHECK(s.sediment.diameter == 1e-3);
   CHECK(s.flow.profile == Profile::Uniform);
@@ -296,7 +298,8 @@ TEST_CASE("bad --set syntax and unknown --set keys are errors naming the key", "
   check_error(minimal, {"ensemble.takeoff_velocity=[1,"}, {"--set ensemble.takeoff_velocity=[1,", "not a TOML value"});
   check_error(minimal, {"flow.foo=1"}, {"--set flow.foo=1", "unknown key flow.foo", "allowed keys of [flow]"});
   check_error(minimal, {"flw.depth=1"}, {"--set flw.depth=1", "unknown section [flw]"});
-  check_error(minimal, {"flow.shear_velocity.x=1"}, {"--set flow.shear_velocity.x=1", "flow.shear_velocity is not a table"});
+  check_error(minimal, {"flow.shear_velocity.x=1"},
+              {"--set flow.shear_velocity.x=1", "flow.shear_velocity is not a table"});
   check_error(minimal, {"sediment.diameter=0.5mm"},
               {"--set sediment.diameter=0.5mm", "sediment.diameter must be a number, got string '0.5mm'"});
   check_error(minimal, {"sediment.diameter=-2"}, {"--set sediment.diameter=-2: sediment.diameter must be > 0, got -2"});
@@ -346,8 +349,9 @@ TEST_CASE("derived quantities of the default sand scene match hand computations"
 TEST_CASE("Stokes settling, response time, mean free time and regimes by hand", "[derived]") {
   // D = 0.1 mm, Stokes drag: w_s = R g D^2 / (18 nu) = 8.9925e-3 m/s,
   // t_r = (rho_s/rho + C_m) D^2 / (18 nu) = 3.15e-8 / 1.8e-5 = 1.75e-3 s.
-  const std::string text = "[sediment]\ndiameter = 1e-4\n[flow]\nshear_velocity = 0.02\n[forces]\ndrag = \"stokes\"\n"
-                           "[grain_collisions]\nmode = \"stochastic\"\nconcentration = 0.01\n";
+  const std::string text =
+      "[sediment]\ndiameter = 1e-4\n[flow]\nshear_velocity = 0.02\n[forces]\ndrag = \"stokes\"\n"
+      "[grain_collisions]\nmode = \"stochastic\"\nconcentration = 0.01\n";
   const Derived d = derive(parse_scene(text, {}));
   CHECK(d.settling_velocity == Approx(8.9925e-3).epsilon(1e-12));
   CHECK(d.response_time == Approx(1.75e-3).epsilon(1e-12));
@@ -356,8 +360,8 @@ TEST_CASE("Stokes settling, response time, mean free time and regimes by hand", 
   CHECK(d.response_to_free_time == Approx(1.75e-3 / (1e-4 / 1.2e-3)).epsilon(1e-12));
   CHECK(d.regime == CollisionRegime::Intermediate);
   // Dense: C = 0.5 and |V| = 1 m/s give t_mft = 1e-4 / 3 = 3.3e-5 s < t_r.
-  const Derived dense = derive(parse_scene(text, {"grain_collisions.concentration=0.5",
-                                                  "grain_collisions.relative_speed=1.0"}));
+  const Derived dense =
+      derive(parse_scene(text, {"grain_collisions.concentration=0.5", "grain_collisions.relative_speed=1.0"}));
   CHECK(dense.mean_free_time == Approx(1e-4 / 3.0).epsilon(1e-12));
   CHECK(dense.regime == CollisionRegime::Dense);
   // Dilute below C = 1e-3, whatever the time ratio.

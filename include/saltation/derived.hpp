@@ -29,15 +29,15 @@ struct Derived {
   double shields;                  // tau*
   double critical_shields;         // tau*c
   bool critical_shields_from_curve;
-  double transport_stage;          // tau* / tau*c
-  double shear_reynolds;           // Re* = u* D / nu (roughness Reynolds number)
-  double particle_reynolds;        // Re_p = sqrt(R g D) D / nu (explicit particle Reynolds number, = D*^1.5)
-  double settling_velocity;        // w_s, m/s (forces.hpp)
-  double rouse_number;             // w_s / (kappa u*)
-  double response_time;            // t_r, s (forces.hpp)
-  double time_scale;               // D / u*, s
-  double mean_free_time;           // t_mft of eq 2 with |V| = grain_collisions.relative_speed, s (inf if C = 0)
-  double response_to_free_time;    // t_r / t_mft (> 1: dense, collision-dominated)
+  double transport_stage;        // tau* / tau*c
+  double shear_reynolds;         // Re* = u* D / nu (roughness Reynolds number)
+  double particle_reynolds;      // Re_p = sqrt(R g D) D / nu (explicit particle Reynolds number, = D*^1.5)
+  double settling_velocity;      // w_s, m/s (forces.hpp)
+  double rouse_number;           // w_s / (kappa u*)
+  double response_time;          // t_r, s (forces.hpp)
+  double time_scale;             // D / u*, s
+  double mean_free_time;         // t_mft of eq 2 with |V| = grain_collisions.relative_speed, s (inf if C = 0)
+  double response_to_free_time;  // t_r / t_mft (> 1: dense, collision-dominated)
   CollisionRegime regime;
 };
 
