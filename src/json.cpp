@@ -1,5 +1,6 @@
 #include "saltation/json.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -65,9 +66,8 @@ void Json::dump_to(std::string& out, int indent, int depth) const {
     if (!std::isfinite(*d)) {
       out += "null";
     } else {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, "%.17g", *d);
-      out += buf;
+      char buf[32];  // shortest form that reads back exactly
+      out.append(buf, std::to_chars(buf, buf + sizeof buf, *d).ptr);
     }
   } else if (const auto* i = std::get_if<std::int64_t>(&value_)) {
     out += std::to_string(*i);
