@@ -120,6 +120,8 @@ Rebound rebound(const Vec2& impact_velocity, double alpha, const BedLaw& bed, Ev
 
 Rebound splash(const Vec2& impact_velocity, const BedLaw& bed, Engine& engine) {
   const AngleRange range = admissible_range(incidence_angle(impact_velocity));
+  // Boost's uniform_real never returns for lo == hi (a grazing impact): the range is then one angle.
+  if (!(range.hi > range.lo)) return rebound(impact_velocity, range.lo, bed);
   boost::random::uniform_real_distribution<double> uniform(range.lo, range.hi);
   return rebound(impact_velocity, uniform(engine), bed);
 }

@@ -41,19 +41,21 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 std::atomic<bool> g_guard_active{false};
 using Handler = void (*)(int);
-Handler g_previous = SIG_DFL;
+Handler g_previous_int = SIG_DFL, g_previous_term = SIG_DFL;
 
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
+extern "C" void on_signal(int) { g_interrupted.store(true); }
 }  // namespace
 
 InterruptGuard::InterruptGuard() {
   if (g_guard_active.exchange(true)) throw std::logic_error("InterruptGuard: a guard is already active");
   g_interrupted.store(false);
-  g_previous = std::signal(SIGINT, on_sigint);
+  g_previous_int = std::signal(SIGINT, on_signal);
+  g_previous_term = std::signal(SIGTERM, on_signal);
 }
 
 InterruptGuard::~InterruptGuard() {
-  std::signal(SIGINT, g_previous);
+  std::signal(SIGINT, g_previous_int);
+  std::signal(SIGTERM, g_previous_term);
   g_guard_active.store(false);
 }
 

@@ -29,8 +29,8 @@ class ProgressReporter {
   std::uint64_t printed_ = 0;
 };
 
-// While alive, SIGINT sets a flag instead of killing the process, so the run can stop between
-// hops and leave no output file. The previous handler is restored on destruction.
+// While alive, SIGINT and SIGTERM set a flag instead of killing the process, so the run can stop
+// between hops and leave no output file. The previous handlers are restored on destruction.
 // Only one guard may exist at a time (the signal handler needs process-wide state).
 class InterruptGuard {
  public:

@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""Compare an ensemble run with the Nino & Garcia (1998) sand saltation observations.
+
+The observations, as quoted in Czernuszenko (2009), section 4.4: hop length 8-12 D, maximum height
+1.3-1.8 D, incidence angles in (0, 45) deg, takeoff angles in (0, 80) deg.
+
+    /usr/bin/python3 analysis/compare_nino_garcia.py out/default.h5 [-o out/nino_garcia.png] [--json]
+
+Prints one row per quantity: the model's mean +- stderr, the central 90 % of its histogram, and the
+observed range, with the fraction of model hops inside the observed range. Our height is the grain's
+lowest point above the bed crest (README `output`); the observers tracked the grain centre from the bed
+surface, so their heights may exceed ours by up to about half a diameter.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from saltation_h5 import read_ensemble  # noqa: E402
+
+# quantity -> (observed low, high, what the observation is)
+OBSERVED = {
+    "length": (8.0, 12.0, "typical hop length"),
+    "height": (1.3, 1.8, "typical maximum height"),
+    "incidence_angle": (0.0, 45.0, "range of incidence angles"),
+    "takeoff_angle": (0.0, 80.0, "range of takeoff angles"),
+}
+
+
+def quantile(q, p: float) -> float:
+    """The p-quantile of a binned distribution (linear within a bin; NaN if empty)."""
+    total = q.counts.sum() + q.underflow + q.overflow
+    if total == 0:
+        return float("nan")
+    cum = (q.underflow + np.concatenate([[0], np.cumsum(q.counts)])) / total
+    if p <= cum[0]:
+        return float(q.edges[0])
+    if p >= cum[-1]:
+        return float(q.edges[-1])
+    return float(np.interp(p, cum, q.edges))
+
+
+def fraction_inside(q, lo: float, hi: float) -> float:
+    """Fraction of hops with lo <= value < hi, bins split linearly at lo and hi."""
+    total = q.counts.sum() + q.underflow + q.overflow
+    if total == 0:
+        return float("nan")
+    left, right = q.edges[:-1], q.edges[1:]
+    overlap = np.clip(np.minimum(right, hi) - np.maximum(left, lo), 0.0, None) / (right - left)
+    return float((q.counts * overlap).sum() / total)
+
+
+def compare(ens):
+    rows = []
+    for name, (lo, hi, what) in OBSERVED.items():
+        q = ens.quantities[name]
+        rows.append({
+            "quantity": name, "units": q.units, "observed": [lo, hi], "observation": what,
+            "mean": q.mean, "stderr": q.stderr, "n": q.n,
+            "p05": quantile(q, 0.05), "p95": quantile(q, 0.95),
+            "fraction_in_observed_range": fraction_inside(q, lo, hi),
+            # For lengths and heights the observation is a typical value: does the mean fall in it?
+            # For angles it is a range: does the central 90 % of the model fall in it?
+            "agrees": bool(lo <= q.mean <= hi) if name in ("length", "height")
+            else bool(lo <= quantile(q, 0.05) and quantile(q, 0.95) <= hi),
+        })
+    return rows
+
+
+def print_table(ens, rows, out=sys.stdout):
+    print(f"{ens.path}: {ens.grains} grains x {ens.hops_per_grain} hops, seed {ens.seed}", file=out)
+    print(f"{'quantity':<16} {'model mean +- stderr':>24} {'model 5-95 %':>16} {'observed':>12} "
+          f"{'in range':>9}  agrees", file=out)
+    for r in rows:
+        mean = f"{r['mean']:.3g} +- {r['stderr']:.2g} {r['units']}"
+        central = f"{r['p05']:.3g}-{r['p95']:.3g}"
+        observed = f"{r['observed'][0]:g}-{r['observed'][1]:g}"
+        print(f"{r['quantity']:<16} {mean:>24} {central:>16} {observed:>12} "
+              f"{100 * r['fraction_in_observed_range']:8.1f}%  {'yes' if r['agrees'] else 'no'}", file=out)
+    print("outcomes: " + ", ".join(f"{k}={v}" for k, v in sorted(ens.outcomes.items())), file=out)
+
+
+def plot(ens, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(10, 7))
+    for ax, (name, (lo, hi, what)) in zip(axes.flat, OBSERVED.items()):
+        q = ens.quantities[name]
+        ax.stairs(q.density(), q.edges, fill=True, alpha=0.6, label="model")
+        ax.axvspan(lo, hi, color="tab:orange", alpha=0.25, label=f"Nino & Garcia 1998: {what}")
+        ax.axvline(q.mean, color="k", lw=1, label=f"model mean {q.mean:.3g} {q.units}")
+        ax.set_xlabel(f"{name.replace('_', ' ')} [{q.units}]")
+        ax.set_ylabel(f"probability density [1/{q.units}]")
+        upper = max(hi * 1.5, quantile(q, 0.995))
+        ax.set_xlim(q.edges[0], min(q.edges[-1], upper) if np.isfinite(upper) else q.edges[-1])
+        ax.legend(fontsize=7)
+    fig.suptitle(f"{os.path.basename(ens.path)}: {ens.grains} grains x {ens.hops_per_grain} hops")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("ensemble", help="an HDF5 file written by `saltation run`")
+    p.add_argument("-o", "--output", help="PNG of the histograms (default: next to the input, _nino_garcia.png)")
+    p.add_argument("--json", action="store_true", help="print the comparison as JSON instead of a table")
+    args = p.parse_args(argv)
+    ens = read_ensemble(args.ensemble)
+    rows = compare(ens)
+    png = args.output or os.path.splitext(args.ensemble)[0] + "_nino_garcia.png"
+    plot(ens, png)
+    if args.json:
+        print(json.dumps({"file": args.ensemble, "figure": png, "rows": rows}, indent=2))
+    else:
+        print_table(ens, rows)
+        print(f"figure: {png}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
