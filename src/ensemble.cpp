@@ -156,7 +156,9 @@ EnsembleResult run_ensemble(const Scene& scene, const RunOptions& options) {
       };
       // Grains of a batch run in order on one thread, so each batch's moments are deterministic.
       for (std::uint64_t g = b * grains / batches; g < (b + 1) * grains / batches; ++g) {
-        if (failed.load(std::memory_order_relaxed)) break;
+        if (failed.load(std::memory_order_relaxed) ||
+            (options.cancel && options.cancel->load(std::memory_order_relaxed)))
+          break;
         try {
           Engine engine = make_stream(ens.seed, g);
           tally.hops_flown += follow_grain(model, takeoff, hops_per_grain, engine, on_hop, {}, 0, options.cancel);
