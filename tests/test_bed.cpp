@@ -212,3 +212,12 @@ TEST_CASE("splash: alpha is uniform on the admissible range (KS and chi-square, 
     CHECK(chi2 < boost::math::quantile(dist, 0.99));
   }
 }
+
+TEST_CASE("splash: a grazing impact (range shrunk to one angle) returns that angle", "[bed][splash]") {
+  const Vec2 v(1.0, -1e-17);  // Theta_in = 1e-17 rad: alpha_min = alpha_max = 90 deg to round-off
+  const AngleRange range = admissible_range(incidence_angle(v));
+  REQUIRE(range.hi - range.lo < 1e-12);
+  Engine rng = make_stream(1, 0);
+  const Rebound r = splash(v, law(1.0, 0.0), rng);
+  CHECK(r.alpha == Approx(pi / 2).margin(1e-12));
+}
