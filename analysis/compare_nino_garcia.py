@@ -72,7 +72,8 @@ def compare(ens):
     return rows
 
 
-def print_table(ens, rows, out=sys.stdout):
+def print_table(ens, rows, out=None):
+    out = out or sys.stdout
     print(f"{ens.path}: {ens.grains} grains x {ens.hops_per_grain} hops, seed {ens.seed}", file=out)
     print(f"{'quantity':<16} {'model mean +- stderr':>24} {'model 5-95 %':>16} {'observed':>12} "
           f"{'in range':>9}  agrees", file=out)
