@@ -154,7 +154,8 @@ Flight drive(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine, cons
   x[2] = v0.x() / m.U;
   x[3] = v0.y() / m.U;
   sys.reset_history(x);
-  Stepper st(spec.rtol, spec.atol);
+  // Error control on position and velocity; the Basset modes only act through the velocity.
+  Stepper st(spec.rtol, spec.atol, 4);
   st.initialize(sys, x, 0.0, 0.05);
 
   const auto emit = [&](double t, double px, double py, double pu, double pv, bool end) {
@@ -195,11 +196,12 @@ Flight drive(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine, cons
     const double g_end = height(te);
     if (g_end < 0.0) {
       double ta = t0, ga = height(t0);
-      for (int k = 1; ga <= 0.0 && k < 16; ++k) {  // leave the takeoff root at t0 behind
-        ta = t0 + (te - t0) * k / 16.0;
+      if (ga <= 0.0) {  // the step starts on the plane (takeoff): bracket from the apex instead
+        const double va = vertical(t0), vb = vertical(te);
+        ta = va > 0.0 && vb <= 0.0 ? root(vertical, t0, te, va, vb) : t0;
         ga = height(ta);
       }
-      t_end = ga > 0.0 ? root(height, ta, te, ga, g_end) : t0;
+      t_end = ga > 0.0 ? root(height, ta, te, ga, g_end) : ta;  // a rise below round-off lands at its apex
       landed = true;
     }
     // Apex: the vertical velocity changes sign from + to - within the valid part of the step.
@@ -235,7 +237,7 @@ Flight drive(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine, cons
       sys.reset_history(xc);
       ++f.grain_collisions;
       const std::uint64_t evaluations = st.evaluations();
-      st = Stepper(spec.rtol, spec.atol);
+      st = Stepper(spec.rtol, spec.atol, 4);
       st.initialize(sys, xc, t_collision, std::max(t1 - t0, 1e-6));
       f.rhs_evaluations += evaluations;
       t_collision += next_collision(engine);

@@ -29,7 +29,9 @@ class DormandPrince {
  public:
   using State = std::array<double, N>;
 
-  DormandPrince(double rtol, double atol) : rtol_(rtol), atol_(atol) {}
+  // Only the first `controlled` components enter the error norm (the rest are auxiliary states).
+  DormandPrince(double rtol, double atol, std::size_t controlled = N)
+      : rtol_(rtol), atol_(atol), controlled_(std::min(controlled, N)) {}
 
   template <class Sys>
   void initialize(Sys& sys, const State& x0, double t0, double h0) {
@@ -76,7 +78,7 @@ class DormandPrince {
       sys(xnew_, k7_, t_ + h);
       evaluations_ += 6;
       double err = 0.0;
-      for (std::size_t i = 0; i < N; ++i) {
+      for (std::size_t i = 0; i < controlled_; ++i) {
         const double e =
             h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]);
         const double sc = atol_ + rtol_ * std::max(std::abs(x_[i]), std::abs(xnew_[i]));
@@ -127,6 +129,7 @@ class DormandPrince {
   }
 
   double rtol_, atol_;
+  std::size_t controlled_;
   double t_ = 0.0, t_old_ = 0.0, h_ = 0.0;
   State x_{}, xnew_{}, k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};
   State r1_{}, r2_{}, r3_{}, r4_{}, r5_{};
@@ -139,7 +142,7 @@ class OdeintDopri5 {
  public:
   using State = std::array<double, N>;
 
-  OdeintDopri5(double rtol, double atol)
+  OdeintDopri5(double rtol, double atol, std::size_t = N)  // odeint controls every component
       : stepper_(boost::numeric::odeint::make_dense_output(
             atol, rtol, boost::numeric::odeint::runge_kutta_dopri5<State>())) {}
 
