@@ -123,10 +123,10 @@ int main(int argc, char** argv) {
       s.integrator.rtol = rtol;
       s.integrator.atol = rtol * 1e-3;
       s.integrator.stepper = kind;
-      const std::string name = std::string(kind == StepperKind::DormandPrince ? "own DP5(4)" : "odeint dopri5") +
-                               ", rtol " + std::to_string(rtol).substr(0, 7);
-      const Result r = measure(s, v, ref, 1);
-      row(name.c_str(), r);
+      char name[64];
+      std::snprintf(name, sizeof name, "%s, rtol %.0e", kind == StepperKind::DormandPrince ? "own DP5(4)" : "odeint dopri5",
+                    rtol);
+      row(name, measure(s, v, ref, 1));
     }
   }
 
