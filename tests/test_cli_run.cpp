@@ -1,17 +1,17 @@
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "saltation/h5file.hpp"
+#include "test_support.hpp"
 
 namespace fs = std::filesystem;
 using saltation::H5Reader;
+using saltation::testing::slurp;
+using saltation::testing::TempDir;
 
 namespace {
 
@@ -21,23 +21,9 @@ struct Result {
   std::string err;
 };
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A fresh working directory per test case, removed afterwards.
-struct WorkDir {
-  fs::path path;
-  explicit WorkDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("saltation-cli-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~WorkDir() { fs::remove_all(path); }
-  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
+// A scratch directory that runs the CLI inside it.
+struct WorkDir : TempDir {
+  explicit WorkDir(const std::string& name) : TempDir("cli-" + name) {}
 
   // Runs a shell line in this directory with $CLI and $SCENE set; captures stdout and stderr.
   Result sh(const std::string& line) const {

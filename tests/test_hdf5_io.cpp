@@ -1,7 +1,5 @@
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <numeric>
@@ -12,23 +10,14 @@
 #include "saltation/h5file.hpp"
 #include "saltation/hdf5_io.hpp"
 #include "saltation/scene.hpp"
+#include "test_support.hpp"
 
 using namespace saltation;
 namespace fs = std::filesystem;
 
-namespace {
-// A fresh, empty directory per test case, removed afterwards.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("saltation-" + name + "-" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::size_t entries() const { return static_cast<std::size_t>(std::distance(fs::directory_iterator(path), {})); }
-};
+using saltation::testing::TempDir;
 
+namespace {
 Scene small_scene() {
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml",
                     {"ensemble.grains=16", "ensemble.hops=10", "ensemble.burn_in=2", "ensemble.seed=42"});
