@@ -144,15 +144,21 @@ Table bed_table(const BedSweep& s) {
 
 Json bed_summary(const BedSweep& s) {
   const Vec2 v = impact_velocity(s);
-  const AngleRange range = admissible_range(incidence_angle(v));
+  const double incidence = incidence_angle(v);
+  const AngleRange range = admissible_range_geometric(incidence);
   const auto continues = [&](double a) { return rebound(v, a * deg, s.bed, s.evaluation).continues; };
   Json ranges = Json::array();
   for (const AngleRange& r : true_intervals_deg(continues, sweep_angles_deg(s.step_deg)))
     ranges.push(Json(Json::Array{Json(r.lo), Json(r.hi)}));
-  return Json::object()
-      .set("alpha_min_deg", range.lo / deg)
-      .set("alpha_max_deg", range.hi / deg)
-      .set("continuous_ranges_deg", std::move(ranges));
+  Json summary = Json::object()
+                     .set("alpha_min_deg", range.lo / deg)
+                     .set("alpha_max_deg", range.hi / deg)
+                     .set("continuous_ranges_deg", std::move(ranges));
+  if (incidence < 30.0 * deg) {  // eq 13's stated domain
+    summary.set("alpha_max_eq13_printed_deg", alpha_max_eq13_printed(incidence) / deg)
+        .set("alpha_max_eq13_corrected_deg", alpha_max_eq13_corrected(incidence) / deg);
+  }
+  return summary;
 }
 
 TableMetadata bed_metadata(const BedSweep& s) {

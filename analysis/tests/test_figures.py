@@ -106,6 +106,9 @@ def test_fig07_admissible_range(data):
             s = math.sin(math.radians(th))
             assert r["alpha_max_deg"] == pytest.approx(180.0 - th - math.degrees(math.asin(1.0 - s)), abs=1e-9)
             assert r["alpha_max_deg"] < 120.0
+            # eq 13 with its radicals closed reproduces the construction; as printed it does not
+            assert r["alpha_max_eq13_corrected_deg"] == pytest.approx(r["alpha_max_deg"], abs=1e-6)
+            assert r["alpha_max_eq13_printed_deg"] > 140.0
 
 
 FIG08 = {("1", "0"): (67.54, 112.54), ("1", "0.6"): (62.72, 86.39), ("0.4", "0"): (76.38, 121.38),

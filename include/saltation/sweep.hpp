@@ -59,8 +59,9 @@ Vec2 impact_velocity(const BedSweep& sweep);
 
 // Columns alpha_deg,v1_x,v1_y,takeoff_deg,admissible (1 inside the geometric range, else 0).
 Table bed_table(const BedSweep& sweep);
-// {"alpha_min_deg", "alpha_max_deg": the geometric range, "continuous_ranges_deg": [[lo, hi], ...]
-//  where the rebound continues saltation over the whole sweep, admissible or not}.
+// {"alpha_min_deg", "alpha_max_deg": the range by ray construction, "continuous_ranges_deg": [[lo, hi], ...]
+//  where the rebound continues saltation over the whole sweep, admissible or not; below 30 deg incidence
+//  also "alpha_max_eq13_printed_deg" and "alpha_max_eq13_corrected_deg"}.
 Json bed_summary(const BedSweep& sweep);
 TableMetadata bed_metadata(const BedSweep& sweep);
 
