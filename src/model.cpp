@@ -163,7 +163,7 @@ Flight drive(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine, cons
   };
   emit(0.0, x[0], x[1], x[2], x[3], true);
 
-  boost::random::exponential_distribution<double> next_collision(1.0 / m.mean_free_time);
+  boost::random::exponential_distribution<double> next_collision(m.stochastic ? 1.0 / m.mean_free_time : 1.0);
   double t_collision = m.stochastic ? next_collision(engine) : infinity;
   double y_max = 0.5;
   const auto tol = boost::math::tools::eps_tolerance<double>(50);
@@ -229,6 +229,12 @@ Flight drive(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine, cons
     if (t_end > spec.max_hop_time) {
       f.status = FlightStatus::Suspended;
       break;
+    }
+    {
+      // Descending: end the next step a little past the linearly predicted impact, so that its
+      // stages do not reach deep below the plane, where the near-bed flow is steep and then zero.
+      const State& xe = st.state();
+      if (xe[3] < 0.0) st.limit_next_step(std::max(1.5 * (xe[1] - 0.5) / -xe[3], 1e-3));
     }
     if (collides) {
       State xc;

@@ -85,21 +85,27 @@ class DormandPrince {
         err = std::max(err, std::abs(e) / sc);
       }
       if (!std::isfinite(err)) err = 1e10;
-      const double factor = err > 0.0 ? 0.9 * std::pow(err, -0.2) : 5.0;
+      // Hairer's PI step control (Lund stabilisation, beta = 0.04): fewer rejections than pure I.
+      const double fac11 = std::pow(err, 0.17);
       if (err <= 1.0) {
+        const double factor = 0.9 / (fac11 * std::pow(err_old_, -0.04) );
+        err_old_ = std::max(err, 1e-4);
         prepare_dense(h);
         t_old_ = t_;
         t_ += h;
         x_ = xnew_;
         k1_ = k7_;  // FSAL
-        h_ = h * std::min(5.0, std::max(0.2, factor));
+        h_ = h * std::min(10.0, std::max(0.2, factor));
         return StepStatus::Accepted;
       }
       ++rejections_;
-      h_ = h * std::max(0.1, std::min(0.9, factor));
+      h_ = h * std::max(0.2, 0.9 / fac11);
     }
     return StepStatus::TooManyTries;
   }
+
+  // Bounds the next step (events ahead); keeps the controller's own proposal when smaller.
+  void limit_next_step(double h_max) { h_ = std::min(h_, h_max); }
 
   double previous_time() const { return t_old_; }
   double current_time() const { return t_; }
@@ -130,6 +136,7 @@ class DormandPrince {
 
   double rtol_, atol_;
   std::size_t controlled_;
+  double err_old_ = 1e-4;
   double t_ = 0.0, t_old_ = 0.0, h_ = 0.0;
   State x_{}, xnew_{}, k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};
   State r1_{}, r2_{}, r3_{}, r4_{}, r5_{};
@@ -166,6 +173,8 @@ class OdeintDopri5 {
       return StepStatus::Underflow;
     return StepStatus::Accepted;
   }
+
+  void limit_next_step(double) {}  // odeint's dense stepper keeps its own step size
 
   double previous_time() const { return stepper_.previous_time(); }
   double current_time() const { return stepper_.current_time(); }
