@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "saltation/bed.hpp"
+#include "saltation/integrator.hpp"
 #include "saltation/model.hpp"
 
 using namespace saltation;
@@ -124,8 +125,7 @@ int main(int argc, char** argv) {
       s.integrator.atol = rtol * 1e-3;
       s.integrator.stepper = kind;
       char name[64];
-      std::snprintf(name, sizeof name, "%s, rtol %.0e", kind == StepperKind::DormandPrince ? "own DP5(4)" : "odeint dopri5",
-                    rtol);
+      std::snprintf(name, sizeof name, "%s, rtol %.0e", to_string(kind), rtol);
       row(name, measure(s, v, ref, 1));
     }
   }
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
          s.grain_collisions.relative_speed = s.flow.shear_velocity;
        }},
   };
-  std::printf("\nvariants at rtol 1e-6, own DP5(4); error against each variant's own reference\n");
+  std::printf("\nvariants at rtol 1e-6, dormand-prince; error against each variant's own reference\n");
   for (const Variant& var : variants) {
     Scene s = base;
     var.apply(s);

@@ -136,7 +136,7 @@ TEST_CASE("convergence: landing error falls at the method's order", "[flight]") 
     log_err.push_back(std::log(err));
   }
   // Least-squares slope of log(error) against log(steps): about -5 for a 5th-order method
-  // (DP5 with local extrapolation and a 4th-order dense output; measured -5.5 to -7, docs/flight.md).
+  // (DP5 with local extrapolation and a 4th-order dense output; measured about -7, docs/flight.md).
   const double n = static_cast<double>(log_steps.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t i = 0; i < log_steps.size(); ++i) {
