@@ -7,6 +7,7 @@
 #include <cmath>
 #include <vector>
 
+#include "saltation/bed.hpp"
 #include "saltation/forces.hpp"
 #include "saltation/model.hpp"
 
@@ -298,4 +299,49 @@ TEST_CASE("grain collisions: eq 16 mean force and the Poisson rate of stochastic
   INFO("mean collisions per hop " << mean_n << ", expected " << duration / hops / tms);
   CHECK(mean_n > 0.2);
   CHECK(std::abs(mean_n - duration / hops / tms) < 4.0 * sd / std::sqrt(double(hops)));
+}
+
+TEST_CASE("Basset auto: what it skips changes the mean hop length by less than its standard error", "[flight][basset]") {
+  // Sand D = 1 mm saltating in air at u* = 0.5 m/s (|F_B|/|F_D| ~ 0.008): auto leaves Basset out.
+  // Fly the same takeoffs with it forced on. (Gravel of 10 mm in water, ratio 0.06, would fail this:
+  // Basset changes its mean hop length by 7 %, 4 standard errors of 1000 hops; docs/flight.md.)
+  Scene s;
+  s.sediment.diameter = 1e-3;
+  s.fluid.density = 1.2;
+  s.fluid.kinematic_viscosity = 1.5e-5;
+  s.flow.shear_velocity = 0.5;
+  s.flow.roughness_height = s.sediment.diameter;
+  s.flow.zero_plane_depth = 0.25 * s.sediment.diameter;
+  s.flow.depth = 1.0;
+  s.bed.law.contact = ContactLaw{0.7, 0.1, FrictionLaw::Coulomb};
+  s.forces.basset = BassetMode::Auto;
+  REQUIRE_FALSE(select_forces(s).basset);
+  const SaltationModel skipped(s);
+  s.forces.basset = BassetMode::On;
+  const SaltationModel full(s);
+
+  Engine engine = make_stream(5, 0);
+  const Vec2 entrain = Vec2(2.0, 2.0) * s.flow.shear_velocity;
+  Vec2 v = entrain;
+  int hops = 0;
+  double sum = 0, sum2 = 0, diff = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const Flight a = skipped.fly(v, engine), b = full.fly(v, engine);
+    if (a.status != FlightStatus::Landed || b.status != FlightStatus::Landed) {
+      v = entrain;
+      continue;
+    }
+    ++hops;
+    sum += a.length;
+    sum2 += a.length * a.length;
+    diff += b.length - a.length;
+    const Rebound r = splash(a.impact_velocity, s.bed.law, engine);
+    v = r.continues ? r.velocity : entrain;
+  }
+  REQUIRE(hops > 900);
+  const double mean = sum / hops, se = std::sqrt((sum2 / hops - mean * mean) / (hops - 1));
+  INFO("mean length " << mean / s.sediment.diameter << " D, stderr " << se / s.sediment.diameter
+                      << " D, Basset changes the mean by " << diff / hops / s.sediment.diameter << " D");
+  CHECK(std::abs(diff / hops) < se);
+  CHECK(diff != 0.0);  // the forced run did include the force
 }

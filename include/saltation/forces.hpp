@@ -26,7 +26,7 @@ double scene_mean_free_time(const Scene& scene);
 // Estimate of |F_Basset| / |F_drag| for relative motion changing on the time scale t_r
 // (docs/flight.md); `forces.basset = auto` includes the Basset force when it exceeds this threshold.
 double basset_drag_ratio(const Scene& scene);
-constexpr double basset_auto_threshold = 0.1;
+constexpr double basset_auto_threshold = 0.01;
 
 // Exponential-sum fit of the Basset kernel (docs/flight.md), in any time unit:
 //   1/sqrt(s) ~ constant + sum_k weight_k exp(-rate_k s) + quasi-static modes faster than rate_0,
