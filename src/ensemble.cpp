@@ -40,8 +40,9 @@ void measure(Hop& hop, const Scene& scene) {
   v[static_cast<int>(Quantity::Velocity)] = f.mean_velocity / u_star;
 }
 
-// Per-batch moments and per-thread histograms; counters are integers, so their merge order is free.
-struct Tally {
+// Per-thread histograms and counters: integers, so their merge order is free.
+// Cache-line aligned so that threads do not share lines (false sharing).
+struct alignas(64) Tally {
   std::vector<Histogram> histograms;
   std::array<std::uint64_t, kOutcomeCount> outcomes{};
   std::uint64_t reentrainments = 0, hops_flown = 0, steps = 0, rhs_evaluations = 0, grain_collisions = 0;
@@ -60,7 +61,9 @@ struct Tally {
   }
 };
 
-using BatchMoments = std::array<Moments, kQuantityCount>;
+struct alignas(64) BatchMoments {
+  std::array<Moments, kQuantityCount> q;
+};
 }  // namespace
 
 const char* to_string(Outcome o) {
@@ -104,7 +107,7 @@ std::uint64_t follow_grain(const SaltationModel& model, const Vec2& takeoff, std
       } else {
         hop.outcome = Outcome::Deposition;
         hop.reentrained = scene.bed.on_failure == FailurePolicy::Reentrain && i < hops;
-        ends_grain = !hop.reentrained && i < hops;
+        ends_grain = !hop.reentrained;
         v = initial_takeoff_velocity(scene);
       }
     }
@@ -151,7 +154,7 @@ EnsembleResult run_ensemble(const Scene& scene, const RunOptions& options) {
         if (hop.index < ens.burn_in || hop.flight.status != FlightStatus::Landed) return;
         for (int q = 0; q < kQuantityCount; ++q) {
           tally.histograms[q].fill(hop.values[q]);
-          moments[q].add(hop.values[q]);
+          moments.q[q].add(hop.values[q]);
         }
       };
       // Grains of a batch run in order on one thread, so each batch's moments are deterministic.
@@ -190,8 +193,8 @@ EnsembleResult run_ensemble(const Scene& scene, const RunOptions& options) {
     std::vector<Moments> per_batch;
     Moments pooled;
     for (const auto& bm : batch_moments) {
-      per_batch.push_back(bm[q]);
-      pooled.merge(bm[q]);
+      per_batch.push_back(bm.q[q]);
+      pooled.merge(bm.q[q]);
     }
     r.quantities.push_back({static_cast<Quantity>(q), total.histograms[q], pooled, batch_means_stderr(per_batch)});
   }
