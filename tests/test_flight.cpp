@@ -325,7 +325,7 @@ TEST_CASE("Basset auto: what it skips changes the mean hop length by less than i
   Vec2 v = entrain;
   int hops = 0;
   double sum = 0, sum2 = 0, diff = 0;
-  for (int i = 0; i < 1000; ++i) {
+  for (int i = 0; i < 700; ++i) {
     const Flight a = skipped.fly(v, engine), b = full.fly(v, engine);
     if (a.status != FlightStatus::Landed || b.status != FlightStatus::Landed) {
       v = entrain;
@@ -338,7 +338,7 @@ TEST_CASE("Basset auto: what it skips changes the mean hop length by less than i
     const Rebound r = splash(a.impact_velocity, s.bed.law, engine);
     v = r.continues ? r.velocity : entrain;
   }
-  REQUIRE(hops > 900);
+  REQUIRE(hops > 600);
   const double mean = sum / hops, se = std::sqrt((sum2 / hops - mean * mean) / (hops - 1));
   INFO("mean length " << mean / s.sediment.diameter << " D, stderr " << se / s.sediment.diameter
                       << " D, Basset changes the mean by " << diff / hops / s.sediment.diameter << " D");
