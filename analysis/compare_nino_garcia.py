@@ -8,12 +8,13 @@ The observations, as quoted in Czernuszenko (2009), section 4.4: hop length 8-12
 
 Prints one row per quantity: the model's mean +- stderr, the central 90 % of its histogram, and the
 observed range, with the fraction of model hops inside the observed range. Our height is the grain's
-lowest point above the bed crest (README `output`); the observers tracked the grain centre from the bed
-surface, so their heights may exceed ours by up to about half a diameter.
+lowest point above the bed crest (README `output`). The quotation does not say which point of the grain
+the observers tracked; the row `height_centre` is the same distribution for the grain centre (+0.5 D).
 """
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import sys
@@ -55,10 +56,16 @@ def fraction_inside(q, lo: float, hi: float) -> float:
     return float((q.counts * overlap).sum() / total)
 
 
+def centre_height(q):
+    """The height distribution of the grain centre: every hop's value shifted by D/2."""
+    return dataclasses.replace(q, name="height_centre", edges=q.edges + 0.5, mean=q.mean + 0.5)
+
+
 def compare(ens):
     rows = []
-    for name, (lo, hi, what) in OBSERVED.items():
-        q = ens.quantities[name]
+    checks = [(name, ens.quantities[name], obs) for name, obs in OBSERVED.items()]
+    checks.insert(2, ("height_centre", centre_height(ens.quantities["height"]), OBSERVED["height"]))
+    for name, q, (lo, hi, what) in checks:
         rows.append({
             "quantity": name, "units": q.units, "observed": [lo, hi], "observation": what,
             "mean": q.mean, "stderr": q.stderr, "n": q.n,
@@ -66,7 +73,7 @@ def compare(ens):
             "fraction_in_observed_range": fraction_inside(q, lo, hi),
             # For lengths and heights the observation is a typical value: does the mean fall in it?
             # For angles it is a range: does the central 90 % of the model fall in it?
-            "agrees": bool(lo <= q.mean <= hi) if name in ("length", "height")
+            "agrees": bool(lo <= q.mean <= hi) if name in ("length", "height", "height_centre")
             else bool(lo <= quantile(q, 0.05) and quantile(q, 0.95) <= hi),
         })
     return rows

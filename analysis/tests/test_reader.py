@@ -99,7 +99,9 @@ def test_comparison_table_json_and_figure(run, tmp_path):
         assert compare_nino_garcia.main([path, "-o", str(png), "--json"]) == 0
     report = json.loads(out.getvalue())
     rows = {r["quantity"]: r for r in report["rows"]}
-    assert set(rows) == {"length", "height", "incidence_angle", "takeoff_angle"}
+    assert set(rows) == {"length", "height", "height_centre", "incidence_angle", "takeoff_angle"}
+    assert rows["height_centre"]["mean"] == pytest.approx(rows["height"]["mean"] + 0.5)
+    assert rows["height_centre"]["p95"] == pytest.approx(rows["height"]["p95"] + 0.5)
     assert rows["length"]["observed"] == [8.0, 12.0]
     assert rows["height"]["observed"] == [1.3, 1.8]
     for r in rows.values():
