@@ -263,7 +263,7 @@ TEST_CASE("malformed TOML reports the line", "[scene]") {
   check_error("[flow\n", {}, {"t.toml:1:"});
 }
 
-TEST_CASE("--set overrides any key before validation", "[scene]") {
+TEST_CASE("set overrides (--set) change any key before validation", "[scene]") {
   const std::string bad = "[sediment]\ndiameter = -1\n" + minimal;
   const Scene s = parse_scene(bad, {"sediment.diameter=1e-3",            // fixes the file's invalid value
                                     "flow.profile=uniform",              // bare enum word
