@@ -10,6 +10,7 @@
 #include "saltation/bed.hpp"
 #include "saltation/forces.hpp"
 #include "saltation/model.hpp"
+#include "test_support.hpp"
 
 using namespace saltation;
 
@@ -27,13 +28,7 @@ Scene uniform_stokes(double rtol) {
   return s;
 }
 
-Scene sand_log_law() {
-  Scene s;
-  s.flow.shear_velocity = 0.035;
-  s.flow.roughness_height = s.sediment.diameter;
-  s.flow.zero_plane_depth = 0.25 * s.sediment.diameter;
-  return s;
-}
+using testing::sand_log_law;
 
 // The linear-drag projectile in uniform flow U (SI): relaxation rate k, settling speed w.
 struct LinearDragProjectile {

@@ -6,17 +6,12 @@
 
 #include "saltation/flow.hpp"
 #include "saltation/forces.hpp"
+#include "test_support.hpp"
 
 using namespace saltation;
 
 namespace {
-Scene sand() {
-  Scene s;
-  s.flow.shear_velocity = 0.035;
-  s.flow.roughness_height = s.sediment.diameter;
-  s.flow.zero_plane_depth = 0.25 * s.sediment.diameter;
-  return s;
-}
+Scene sand() { return testing::sand_log_law(); }
 
 const ForceTerm& term(const std::vector<ForceTerm>& terms, const std::string& name) {
   for (const auto& t : terms)

@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by test files: a scratch directory and whole-file reads.
+// Helpers shared by test files: a scratch directory, whole-file reads, a sand scene built in code.
 #include <unistd.h>
 
 #include <filesystem>
@@ -7,6 +7,8 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+
+#include "saltation/scene.hpp"
 
 namespace saltation::testing {
 
@@ -33,5 +35,14 @@ struct TempDir {
         std::distance(std::filesystem::directory_iterator(path), std::filesystem::directory_iterator{}));
   }
 };
+
+// Default sand grain in a log-law flow, u* = 0.035 m/s, k_s = D, zero plane 0.25 D below the crest.
+inline Scene sand_log_law() {
+  Scene s;
+  s.flow.shear_velocity = 0.035;
+  s.flow.roughness_height = s.sediment.diameter;
+  s.flow.zero_plane_depth = 0.25 * s.sediment.diameter;
+  return s;
+}
 
 }  // namespace saltation::testing
