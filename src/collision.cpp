@@ -133,6 +133,7 @@ Vec2 mean_impulse_flux(const Vec2& v1, const Vec2& v2, double m1, double m2, con
 
 double alpha_of_max_normal_impulse(const Vec2& v1, const Vec2& v2) {
   const Vec2 V0 = v1 - v2;
+  if (V0.squaredNorm() == 0.0) return std::numeric_limits<double>::quiet_NaN();  // every alpha gives J_n = 0
   double a = std::atan2(V0.y(), V0.x());
   if (a < 0.0) a += pi;
   return a;

@@ -246,6 +246,13 @@ TEST_CASE("cli: bad arguments give one line naming the argument, exit 2, and no 
   // Valid range spelled out.
   CHECK(run(std::string("collide ") + kPaper + " --e 1.5").err.find("[0, 1]") != std::string::npos);
   CHECK(run("bed --incidence 95").err.find("(0, 90)") != std::string::npos);
+  // Values that are not numbers at all: the option and its range, from its description.
+  const Run m1 = run(std::string("collide ") + kPaper + " --m1 abc");
+  CHECK(m1.code == 2);
+  CHECK(lines(m1.err).size() == 1);
+  CHECK(m1.err.find("--m1: 'abc' is not a valid value; expected mass of particle 1, > 0") != std::string::npos);
+  CHECK(run(std::string("collide ") + kPaper + " --e 1,5").err.find("[0, 1]") != std::string::npos);
+  CHECK(run("bed --incidence abc").err.find("(0, 90)") != std::string::npos);
 }
 
 TEST_CASE("cli: an unwritable output leaves nothing behind and fails", "[cli][errors]") {

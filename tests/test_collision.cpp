@@ -120,6 +120,31 @@ TEST_CASE("collide: Coulomb friction slides opposite the tangential velocity, or
   CHECK(sliding > 100);
 }
 
+TEST_CASE("collide: Coulomb against an immovable partner at rest never gains energy nor reverses sliding",
+          "[collision]") {
+  // The engine's bed with mass_ratio = inf: only the grain moves.
+  Engine rng = make_stream(19, 0);
+  int approaching = 0, sticking = 0;
+  for (int i = 0; i < kCases; ++i) {
+    Case c = random_case(rng, FrictionLaw::Coulomb);
+    c.v2 = Vec2::Zero();
+    c.m2 = std::numeric_limits<double>::infinity();
+    if (i % 4 == 0) c.contact.friction *= 20.0;
+    const CollisionOutcome o = collide(c.v1, c.v2, c.m1, c.m2, c.alpha, c.contact);
+    if (!o.approaching) continue;
+    ++approaching;
+    REQUIRE(o.v2 == Vec2::Zero());
+    REQUIRE(o.v1.squaredNorm() <= c.v1.squaredNorm() * (1 + 1e-13));
+    const Vec2 n = contact_normal(c.alpha);
+    const Vec2 t0 = c.v1 - n.dot(c.v1) * n, t1 = o.v1 - n.dot(o.v1) * n;
+    REQUIRE(t1.dot(t0) >= -1e-12 * t0.squaredNorm());
+    REQUIRE(n.dot(o.v1) == Approx(-c.contact.restitution * n.dot(c.v1)).margin(1e-12));
+    if (t1.norm() <= 1e-12 * c.v1.norm()) ++sticking;
+  }
+  CHECK(approaching > kCases / 3);
+  CHECK(sticking > 100);
+}
+
 TEST_CASE("collide: e = 1, f = 0 equals textbook elastic spheres for both laws and m2 = inf", "[collision]") {
   Engine rng = make_stream(15, 0);
   for (int i = 0; i < kCases; ++i) {
@@ -340,6 +365,7 @@ TEST_CASE("alpha of max |J_n| is where n is parallel to V0 (the paper's 58.5 deg
   }
   CHECK(best_a / deg == Approx(a / deg).margin(0.002));
   CHECK(alpha_of_max_normal_impulse(Vec2(0, -1), Vec2::Zero()) / deg == Approx(90.0));  // folded into [0, pi]
+  CHECK(std::isnan(alpha_of_max_normal_impulse(Vec2(1, 1), Vec2(1, 1))));  // V0 = 0: every alpha gives J_n = 0
 }
 
 TEST_CASE("eq 2: mean free time from concentration, diameter and relative speed", "[collision][regime]") {

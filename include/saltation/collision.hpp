@@ -81,7 +81,7 @@ Vec2 mean_impulse_literal_closed_form(const Vec2& v1, const Vec2& v2, double m1,
 // Returns zero when no alpha in [0, pi] approaches.
 Vec2 mean_impulse_flux(const Vec2& v1, const Vec2& v2, double m1, double m2, const ContactLaw& contact);
 
-// The collision angle in [0, pi] where |J_n| is largest: n parallel (or antiparallel) to V0.
+// The collision angle in [0, pi] where |J_n| is largest: n parallel (or antiparallel) to V0; NaN when V0 = 0.
 double alpha_of_max_normal_impulse(const Vec2& v1, const Vec2& v2);
 
 // Eq 2 with the number concentration n = C / (pi D^3 / 6): t_mft = D / (6 C |V|), in the units of

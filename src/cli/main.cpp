@@ -5,6 +5,22 @@
 #include "commands.hpp"
 #include "saltation/errors.hpp"
 
+namespace {
+// CLI11 reports a value it cannot convert ("Could not convert: --m1 = abc") without the allowed range;
+// the option's description carries it.
+std::string explain(const CLI::App& app, const CLI::ConversionError& e) {
+  const std::string what = e.what(), prefix = "Could not convert: ";
+  const auto eq = what.find(" = ");
+  if (what.rfind(prefix, 0) != 0 || eq == std::string::npos) return what;
+  const std::string name = what.substr(prefix.size(), eq - prefix.size());
+  for (const CLI::App* sub : app.get_subcommands()) {
+    if (const CLI::Option* opt = sub->get_option_no_throw(name))
+      return name + ": '" + what.substr(eq + 3) + "' is not a valid value; expected " + opt->get_description();
+  }
+  return what;
+}
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"saltation: Monte Carlo ensemble engine for bedload saltation (Czernuszenko 2009)"};
   app.set_version_flag("--version", std::string("saltation ") + SALTATION_VERSION);
@@ -22,6 +38,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ConversionError& e) {
+    std::cerr << "saltation: error: " << explain(app, e) << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     std::cerr << "saltation: error: " << e.what() << "\n";
     return 2;

@@ -29,9 +29,9 @@ void add_run_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run the ensemble of a scene and write its hop statistics to HDF5");
   cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
   cmd->add_option("-o,--output", opt->output, "output HDF5 file (default: the scene's name with .h5)");
-  cmd->add_option("--grains", opt->grains, "override ensemble.grains");
-  cmd->add_option("--hops", opt->hops, "override ensemble.hops (recorded hops per grain)");
-  cmd->add_option("--seed", opt->seed, "override ensemble.seed");
+  cmd->add_option("--grains", opt->grains, "override ensemble.grains, an integer >= 1");
+  cmd->add_option("--hops", opt->hops, "override ensemble.hops (recorded hops per grain), an integer >= 1");
+  cmd->add_option("--seed", opt->seed, "override ensemble.seed, an integer >= 0");
   cmd->add_option("--threads", opt->threads, "OpenMP threads (default: all cores)")->check(CLI::Range(1, 4096));
   cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);

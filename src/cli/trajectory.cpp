@@ -25,9 +25,9 @@ void add_trajectory_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "trajectory", "Follow one grain (seeded by ensemble.seed) and write its path at the solver steps");
   cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
-  cmd->add_option("--takeoff", opt->takeoff, "takeoff velocity U,V in m/s")->required()->delimiter(',')->expected(2);
-  cmd->add_option("--hops", opt->hops, "hops to follow")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--dense", opt->dense, "dense-output samples per solver step")->check(CLI::Range(0, 1000));
+  cmd->add_option("--takeoff", opt->takeoff, "takeoff velocity U,V in m/s, two finite numbers")->required()->delimiter(',')->expected(2);
+  cmd->add_option("--hops", opt->hops, "hops to follow, in [1, 1000000]")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--dense", opt->dense, "dense-output samples per solver step, in [0, 1000]")->check(CLI::Range(0, 1000));
   cmd->add_option("-o,--output", opt->output, "FILE.csv or FILE.h5 (default: CSV on stdout, unless --json)");
   cmd->add_option("--set", opt->overrides, "override a scene key: section.key=value (repeatable)")
       ->allow_extra_args(false);
