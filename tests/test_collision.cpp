@@ -222,7 +222,12 @@ TEST_CASE("collide: the paper tangent orientation follows from the Fig 4 stateme
   }
   CHECK(edge / deg == Approx(std::atan(1.0 / 0.2) / deg).margin(0.011));
   CHECK(std::abs(edge / deg - 80.0) < 3.0);
-  const double other = 180.0 - std::atan(1.0 / 0.2) / deg;  // root of cos a + f sin a
+  // The opposite tangent is the same law with f -> -f: its sign change lies far from 80 deg.
+  const ContactLaw flipped{0.6, -0.2, FrictionLaw::Paper};
+  double other = -1.0;
+  for (int i = 1; i <= 14800 && other < 0.0; ++i)
+    if (collide(v1, v2, 1.0, 1.0, i * 0.01 * deg, flipped).v2.x() <= 0.0) other = i * 0.01;
+  CHECK(other == Approx(180.0 - std::atan(1.0 / 0.2) / deg).margin(0.011));
   CHECK(std::abs(other - 80.0) > 20.0);
 }
 

@@ -96,7 +96,7 @@ TEST_CASE("Fig 2: |J_n| peaks at 58.5 deg, J_n,x turns positive at 90 deg", "[pa
   const auto Jn = [&](double a) { return impulse_formula(kV1, kV2, 1.0, 1.0, a * deg, c).normal; };
   CHECK(alpha_of_max_normal_impulse(kV1, kV2) / deg == Approx(kPhi).margin(1e-12));
   CHECK(argmax([&](double a) { return Jn(a).norm(); }) == Approx(kPhi).margin(2e-3));
-  CHECK(kPhi == Approx(58.5).margin(0.05));
+  CHECK(alpha_of_max_normal_impulse(kV1, kV2) / deg == Approx(58.5).margin(0.05));  // the paper's number
   // J_n,x < 0 below 90 deg, > 0 above, until n.V0 changes sign at kPhi + 90 (literal formula).
   const auto neg = intervals([&](double a) { return Jn(a).x() < 0.0; });
   REQUIRE(neg.size() == 2);
@@ -124,10 +124,10 @@ TEST_CASE("Fig 3: post-collision velocities of the perfect collision", "[paper]"
   }
   SECTION("v1_x peaks at 90 + phi/2 = 119.2 deg, not the stated 117 deg") {
     // v1_x = sin a (V0x sin a - V0y cos a) is largest where tan 2a = V0y / V0x.
-    const double closed = 90.0 + kPhi / 2.0;
-    CHECK(argmax([&](double a) { return v(a).v1.x(); }) == Approx(closed).margin(2e-3));
-    CHECK(closed == Approx(119.23).margin(0.01));
-    CHECK(std::abs(closed - 117.0) > 2.0);  // the text's 117 is an exact-looking number 2.2 deg off
+    const double peak = argmax([&](double a) { return v(a).v1.x(); });
+    CHECK(peak == Approx(90.0 + kPhi / 2.0).margin(2e-3));
+    CHECK(peak == Approx(119.23).margin(0.01));
+    CHECK(std::abs(peak - 117.0) > 2.0);  // the text's 117 is an exact-looking number 2.2 deg off
   }
   SECTION("v1_y < 0 on (20, 127) deg") {
     // v1_y = v1y0 - V0y/2 + (|V0|/2) cos(2a + psi), psi = atan2(V0x, V0y).
@@ -156,9 +156,8 @@ TEST_CASE("Fig 4: post-collision velocities for e = 0.6, f = 0.2", "[paper]") {
     CHECK(pos[0].second == Approx(std::atan(1.0 / 0.2) / deg).margin(1e-9));
     check_reading(pos[0], 0.0, 80.0);  // computed (0, 78.69)
     // The opposite tangent would give (0, 180 - 78.69) deg: that is how the orientation was inferred.
-    const auto flipped = [](double a) {
-      const Vec2 n = contact_normal(a * deg);
-      return n.dot(kV0) * (n.x() + 0.2 * std::sin(a * deg)) > 0.0 && a < kPhi + 90.0;
+    const auto flipped = [](double a) {  // tau -> -tau is the paper law with f -> -f
+      return literal(a, 0.6, -0.2).v2.x() > 0.0 && a < kPhi + 90.0;
     };
     CHECK(intervals(flipped)[0].second == Approx(180.0 - std::atan(5.0) / deg).margin(1e-9));
   }
@@ -234,6 +233,13 @@ TEST_CASE("4.3 / Fig 8: continuous-saltation ranges at impact (0.707, -0.707)", 
     CHECK(r[0].first == Approx(62.72).margin(0.01));
     CHECK(r[0].second == Approx(86.39).margin(0.01));
     CHECK(std::abs(r[0].first - 75.0) > kReading);
+    CHECK(std::abs(r[0].second - 95.0) > kReading);
+  }
+  SECTION("e = 1, f = 0.6 with the opposite tangent (the paper law with f -> -f): (72.35, 138.68), no better") {
+    const auto r = continuing(v, bed_law(1.0, -0.6));
+    REQUIRE(r.size() == 1);
+    CHECK(r[0].first == Approx(72.35).margin(0.01));
+    CHECK(r[0].second == Approx(138.68).margin(0.01));
     CHECK(std::abs(r[0].second - 95.0) > kReading);
   }
   SECTION("e = 0.4, f = 0: eq 11 gives (76.4, 121.4), the text says (80, 93)") {
