@@ -41,11 +41,19 @@ std::string parent_of(const std::string& path) {
   return slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
 }
 
+// Creation properties without modification times, so the same results give byte-identical files.
+hid_t untimed(hid_t property_class) {
+  const hid_t plist = check_id(H5Pcreate(property_class), "property list");
+  check(H5Pset_obj_track_times(plist, false), "disable time tracking");
+  return plist;
+}
+
 void write_dataset(hid_t file, const std::string& name, hid_t mem_type, hid_t file_type, const void* data,
                    std::size_t rows, std::size_t cols) {
   const hsize_t dims[2] = {rows, cols};
   Handle space(check_id(H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr), "dataspace for " + name), H5Sclose);
-  Handle set(check_id(H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle dcpl(untimed(H5P_DATASET_CREATE), H5Pclose);
+  Handle set(check_id(H5Dcreate2(file, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT),
                       "create dataset " + name),
              H5Dclose);
   if (rows > 0) check(H5Dwrite(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
@@ -79,7 +87,8 @@ std::int64_t H5Writer::ensure_group(const std::string& group_path) {
   if (group_path == "/") return H5Gopen2(file_, "/", H5P_DEFAULT);
   if (H5Lexists(file_, group_path.c_str(), H5P_DEFAULT) > 0) return H5Gopen2(file_, group_path.c_str(), H5P_DEFAULT);
   H5Gclose(ensure_group(parent_of(group_path)));
-  return check_id(H5Gcreate2(file_, group_path.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+  Handle gcpl(untimed(H5P_GROUP_CREATE), H5Pclose);
+  return check_id(H5Gcreate2(file_, group_path.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT),
                   "create group " + group_path);
 }
 

@@ -230,7 +230,11 @@ class Reader {
   }
 
   double checked(const std::string& name, double v, const Range& range) const {
-    if (!std::isfinite(v)) fail(name, key(name) + " must be a finite number, got " + format_number(v));
+    if (!std::isfinite(v)) {
+      const bool unbounded = range.lo == -inf && range.hi == inf;
+      fail(name, key(name) + " must be a finite number" + (unbounded ? "" : " " + range.text()) + ", got " +
+                     format_number(v));
+    }
     if (!range.contains(v)) fail(name, key(name) + " must be " + range.text() + ", got " + format_number(v));
     return v;
   }
@@ -302,6 +306,9 @@ void apply_overrides(toml::table& root, const std::vector<std::string>& override
       table = n->as_table();
     }
     table->insert_or_assign(parts.back(), parsed["v"]);
+    // The flow is given one way or the other: setting one replaces the other.
+    if (key == "flow.shear_velocity") table->erase("transport_stage");
+    if (key == "flow.transport_stage") table->erase("shear_velocity");
     origins.overrides[key] = where;
   }
 }

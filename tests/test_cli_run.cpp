@@ -70,6 +70,8 @@ TEST_CASE("saltation run: 1 and 2 threads write identical statistics; --json sum
     CHECK(a.double_attribute(g, "mean") == b.double_attribute(g, "mean"));
     CHECK(a.double_attribute(g, "stderr") == b.double_attribute(g, "stderr"));
   }
+  // Everything else too (std, under/overflow, outcomes): the files are byte-identical.
+  CHECK(slurp(dir.path / "one.h5") == slurp(dir.path / "two.h5"));
 }
 
 TEST_CASE("saltation run: default output name, text report, dilute collisions reported as skipped", "[cli][run]") {
@@ -102,6 +104,17 @@ TEST_CASE("saltation run: bad input exits 2 naming the argument, and writes noth
   const Result key = dir.sh("$CLI run $SCENE --set ensemble.grainz=3 -o x.h5");
   CHECK(key.exit_code == 2);
   CHECK_THAT(key.err, Catch::Contains("ensemble.grainz"));
+  const Result seed = dir.sh("$CLI run $SCENE --seed 99999999999999999999 -o x.h5");  // no silent saturation
+  CHECK(seed.exit_code == 2);
+  CHECK_THAT(seed.err, Catch::Contains("--seed (ensemble.seed) must be an integer in [0, 9223372036854775807]"));
+  const Result txt = dir.sh("$CLI run $SCENE" + kSmall + "-o x.txt");
+  CHECK(txt.exit_code == 2);
+  CHECK_THAT(txt.err, Catch::Contains("-o must name an HDF5 file ending in .h5"));
+  const Result takeoff = dir.sh("$CLI trajectory $SCENE --takeoff nan,0.05");
+  CHECK(takeoff.exit_code == 2);
+  CHECK_THAT(takeoff.err, Catch::Contains("--takeoff"));
+  const Result traj_ext = dir.sh("$CLI trajectory $SCENE --takeoff 0.05,0.05 -o v.txt");
+  CHECK(traj_ext.exit_code == 2);
   const Result unwritable = dir.sh("$CLI run $SCENE" + kSmall + "-o no/such/dir/x.h5");
   CHECK(unwritable.exit_code == 1);
   CHECK_THAT(unwritable.err, Catch::Contains("no/such/dir/x.h5"));

@@ -211,8 +211,8 @@ TEST_CASE("wrong types name the key and the expected type", "[scene]") {
 
 TEST_CASE("out-of-range and non-finite values name the key and the range", "[scene]") {
   CHECK(error_of("[sediment]\ndiameter = -1\n" + minimal) == "t.toml:2: sediment.diameter must be > 0, got -1");
-  check_error("[sediment]\ndiameter = nan\n" + minimal, {}, {"sediment.diameter must be a finite number, got nan"});
-  check_error("[sediment]\ndiameter = inf\n" + minimal, {}, {"sediment.diameter must be a finite number, got inf"});
+  check_error("[sediment]\ndiameter = nan\n" + minimal, {}, {"sediment.diameter must be a finite number > 0, got nan"});
+  check_error("[sediment]\ndiameter = inf\n" + minimal, {}, {"sediment.diameter must be a finite number > 0, got inf"});
   check_error("[sediment]\ndensity = 900\n" + minimal, {},
               {"sediment.density must be > fluid.density = 1000, got 900"});
   check_error(minimal + "depth = 0.4e-3\n", {}, {"flow.depth must be > sediment.diameter = 5e-04, got 4e-04"});
@@ -223,7 +223,7 @@ TEST_CASE("out-of-range and non-finite values name the key and the range", "[sce
   check_error(minimal + "[bed]\nfriction = -0.1\n", {}, {"bed.friction must be >= 0, got -0.1"});
   check_error(minimal + "[bed]\nmass_ratio = \"infinite\"\n", {}, {"bed.mass_ratio must be a number > 0 or \"inf\""});
   check_error(minimal + "[bed]\nmass_ratio = 0\n", {}, {"bed.mass_ratio must be > 0, got 0"});
-  check_error(minimal + "[bed]\nmass_ratio = -inf\n", {}, {"bed.mass_ratio must be a finite number, got -inf"});
+  check_error(minimal + "[bed]\nmass_ratio = -inf\n", {}, {"bed.mass_ratio must be a finite number > 0, got -inf"});
   check_error(minimal + "[grain_collisions]\nconcentration = 0.8\n", {},
               {"grain_collisions.concentration must be in [0, 0.74], got 0.8"});
   check_error(minimal + "[ensemble]\ngrains = 0\n", {}, {"ensemble.grains must be >= 1, got 0"});
@@ -286,6 +286,12 @@ TEST_CASE("set overrides (--set) change any key before validation", "[scene]") {
   // The recorded text is the file plus the overrides, in order.
   CHECK(s.source_text.rfind(bad, 0) == 0);
   CHECK_THAT(s.source_text, Catch::Contains("# --set sediment.diameter=1e-3\n# --set flow.profile=uniform\n"));
+  // The flow is given one way: setting one of shear_velocity / transport_stage replaces the other.
+  const std::string staged = "[flow]\ntransport_stage = 2.5\n";
+  const Scene by_u = parse_scene(staged, {"flow.shear_velocity=0.03"});
+  CHECK(by_u.flow.shear_velocity == 0.03);
+  CHECK_FALSE(by_u.flow.transport_stage.has_value());
+  CHECK(parse_scene(staged, {"flow.shear_velocity=0.03", "flow.transport_stage=3"}).flow.transport_stage == 3.0);
   // A later --set wins.
   CHECK(parse_scene(minimal, {"flow.shear_velocity=0.04", "flow.shear_velocity=0.05"}).flow.shear_velocity == 0.05);
 }

@@ -1,6 +1,7 @@
 // saltation run SCENE [-o OUT.h5] [--grains N] [--hops N] [--seed S] [--threads N] [--set k=v]... [--quiet] [--json]
 #include <unistd.h>
 
+#include <charconv>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -9,17 +10,31 @@
 
 #include "commands.hpp"
 #include "saltation/ensemble.hpp"
+#include "saltation/errors.hpp"
 #include "saltation/hdf5_io.hpp"
 #include "saltation/progress.hpp"
 #include "saltation/scene.hpp"
 
 namespace saltation::cli {
 
+namespace {
+// "key=value" for a shortcut option; CLI11 would silently saturate an out-of-range integer.
+std::string integer_override(const std::string& option, const std::string& key, const std::string& text,
+                             std::int64_t min) {
+  std::int64_t value = 0;
+  const auto [end, err] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (err != std::errc() || end != text.data() + text.size() || value < min)
+    throw InputError(option + " (" + key + ") must be an integer in [" + std::to_string(min) + ", 9223372036854775807], got '" +
+                     text + "'");
+  return key + "=" + text;
+}
+}  // namespace
+
 void add_run_command(CLI::App& app) {
   struct Options {
     std::string scene;
     std::string output;
-    std::optional<std::int64_t> grains, hops, seed;
+    std::optional<std::string> grains, hops, seed;
     int threads = 0;
     std::vector<std::string> overrides;
     bool quiet = false;
@@ -40,11 +55,13 @@ void add_run_command(CLI::App& app) {
   cmd->callback([opt] {
     // The shortcuts go through the scene's validation like any --set.
     std::vector<std::string> overrides = opt->overrides;
-    if (opt->grains) overrides.push_back("ensemble.grains=" + std::to_string(*opt->grains));
-    if (opt->hops) overrides.push_back("ensemble.hops=" + std::to_string(*opt->hops));
-    if (opt->seed) overrides.push_back("ensemble.seed=" + std::to_string(*opt->seed));
+    if (opt->grains) overrides.push_back(integer_override("--grains", "ensemble.grains", *opt->grains, 1));
+    if (opt->hops) overrides.push_back(integer_override("--hops", "ensemble.hops", *opt->hops, 1));
+    if (opt->seed) overrides.push_back(integer_override("--seed", "ensemble.seed", *opt->seed, 0));
     const Scene scene = load_scene(opt->scene, overrides);
     const std::string output = opt->output.empty() ? default_output_path(opt->scene) : opt->output;
+    if (output.size() < 3 || output.compare(output.size() - 3, 3, ".h5") != 0)
+      throw InputError("-o must name an HDF5 file ending in .h5, got '" + output + "'");
 
     const InterruptGuard interrupt;
     H5Writer file(output);  // opened first: an unwritable path fails before the run

@@ -8,13 +8,15 @@
 #include "saltation/ensemble.hpp"
 #include "saltation/hdf5_io.hpp"
 #include "saltation/scene.hpp"
+#include "saltation/sweep.hpp"
+#include "saltation/table.hpp"
 
 namespace saltation::cli {
 
 void add_trajectory_command(CLI::App& app) {
   struct Options {
     std::string scene;
-    std::vector<double> takeoff;
+    std::string takeoff;
     std::uint64_t hops = 1;
     int dense = 4;
     std::string output;
@@ -25,7 +27,7 @@ void add_trajectory_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "trajectory", "Follow one grain (seeded by ensemble.seed) and write its path at the solver steps");
   cmd->add_option("scene", opt->scene, "scene file (TOML)")->required();
-  cmd->add_option("--takeoff", opt->takeoff, "takeoff velocity U,V in m/s, two finite numbers")->required()->delimiter(',')->expected(2);
+  cmd->add_option("--takeoff", opt->takeoff, "takeoff velocity U,V in m/s, two finite numbers")->required();
   cmd->add_option("--hops", opt->hops, "hops to follow, in [1, 1000000]")->check(CLI::Range(1, 1000000));
   cmd->add_option("--dense", opt->dense, "dense-output samples per solver step, in [0, 1000]")->check(CLI::Range(0, 1000));
   cmd->add_option("-o,--output", opt->output, "FILE.csv or FILE.h5 (default: CSV on stdout, unless --json)");
@@ -33,8 +35,10 @@ void add_trajectory_command(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print the hops as JSON on stdout");
   cmd->callback([opt] {
+    const Vec2 takeoff = parse_vec2(opt->takeoff, "--takeoff");
+    if (!opt->output.empty()) check_table_path(opt->output, "-o");  // before the work, not after
     const Scene scene = load_scene(opt->scene, opt->overrides);
-    const Trajectory tr = trace_grain(scene, Vec2(opt->takeoff[0], opt->takeoff[1]), opt->hops, opt->dense);
+    const Trajectory tr = trace_grain(scene, takeoff, opt->hops, opt->dense);
     if (!opt->output.empty())
       save_trajectory(opt->output, tr, scene);
     else if (!opt->json)
