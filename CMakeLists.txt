@@ -23,6 +23,9 @@ add_compile_options(-Wall -Wextra)
 # No fused multiply-adds anywhere: the lanes (flight/lanes.hpp) give the same bits at every width and as the
 # scalar code only if no translation unit contracts a*b+c (GCC would on the -mfma and -mavx512f ones).
 add_compile_options(-ffp-contract=off)
+# No errno from math calls (nothing reads it): otherwise GCC keeps every lane's sqrt a scalar call with a branch,
+# since sqrt of a negative must set errno; the results are the same bits either way.
+add_compile_options(-fno-math-errno)
 if(SALTATION_WERROR)
   add_compile_options(-Werror)
 endif()
