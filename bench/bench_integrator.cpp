@@ -63,6 +63,7 @@ class OdeintDopri5 {
   double previous_time() const { return stepper_.previous_time(); }
   double current_time() const { return stepper_.current_time(); }
   const State& state() const { return stepper_.current_state(); }
+  const State& previous_state() const { return stepper_.previous_state(); }
   std::uint64_t evaluations() const { return evaluations_; }
   std::uint64_t rejections() const { return 0; }  // not exposed by odeint
 

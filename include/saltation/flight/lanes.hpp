@@ -47,6 +47,7 @@ struct LaneView {
   int lane;
   double dense(double t, std::size_t i) const { return st.dense(lane, t, i); }
   typename St::Scalar state() const { return st.state(lane); }
+  typename St::Scalar previous_state() const { return st.previous_state(lane); }
   double previous_time() const { return st.previous_time(lane); }
   double current_time() const { return st.current_time(lane); }
   void limit_next_step(double h) { st.limit_next_step(lane, h); }

@@ -7,7 +7,6 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
-#include <boost/math/tools/roots.hpp>
 #include <boost/random/exponential_distribution.hpp>
 
 #include "saltation/core/progress.hpp"
@@ -19,12 +18,53 @@
 
 namespace saltation::flight {
 
-// The root of g on [a, b] from its values there (a sign change), on the dense output: toms748 to 50 bits.
+// The root of g on [lo, hi] from its values there, of opposite signs (an end where g = 0 is the root). The
+// secant method from the linear interpolation, inside a bracket that it keeps, so it never leaves [lo, hi]:
+// a step that would leave the bracket, or is not half the step before last, bisects instead (Brent's
+// safeguard; a multiple root, a grazing impact, converges linearly in ~100 evaluations); a step below tol is
+// stretched to tol, which closes the bracket around a converged estimate. It ends when the bracket is at most 2 tol wide,
+// tol = 5e-13 of [lo, hi] (at least 2 ulps): an impact time within 1e-12 of its step moves the impact point
+// by 1e-12 of the step's travel, below the dense output's own error at any accepted rtol. Returns the end of
+// smaller |g| (~6 evaluations for an impact or an apex; Boost's toms748 took as many, at 4x the cost).
 template <class G>
-double locate(G&& g, double a, double b, double ga, double gb) {
-  std::uintmax_t iters = 100;
-  const auto r = boost::math::tools::toms748_solve(g, a, b, ga, gb, boost::math::tools::eps_tolerance<double>(50), iters);
-  return 0.5 * (r.first + r.second);
+double locate(G&& g, double lo, double hi, double glo, double ghi) {
+  if (glo == 0.0 || ghi == 0.0) return glo == 0.0 ? lo : hi;
+  const double tol = std::max(5e-13 * (hi - lo), 2.0 * std::numeric_limits<double>::epsilon() *
+                                                     std::max(std::abs(lo), std::abs(hi)));
+  double x0 = lo, g0 = glo, x1 = hi, g1 = ghi;   // the last two iterates; x1 is an end of the bracket
+  double last = 2.0 * (hi - lo), before = last;  // the last two steps
+  bool stretched = false;
+  while (hi - lo > 2.0 * tol) {
+    double s = x1 - g1 * (x1 - x0) / (g1 - g0);
+    const double step = std::abs(s - x1);
+    const bool tiny = step < tol;
+    if (tiny && !stretched)
+      s = x1 == lo ? lo + tol : hi - tol;
+    else if (tiny || !(s > lo && s < hi) || step > 0.5 * before)
+      s = 0.5 * (lo + hi);
+    stretched = tiny && !stretched;
+    before = last;
+    last = std::abs(s - x1);
+    const double gs = g(s);
+    if (gs == 0.0) return s;
+    const bool low_side = (gs < 0.0) == (glo < 0.0);
+    (low_side ? lo : hi) = s;
+    (low_side ? glo : ghi) = gs;
+    x0 = x1;
+    g0 = g1;
+    x1 = s;
+    g1 = gs;
+  }
+  return std::abs(glo) < std::abs(ghi) ? lo : hi;
+}
+
+// Component i of the dense output at t; at the step's ends the stepper's states there, so that the checks
+// every step makes cost no polynomial.
+template <class Stepper>
+[[gnu::always_inline]] inline double value_at(const Stepper& st, double t, std::size_t i) {
+  if (t == st.current_time()) return st.state()[i];
+  if (t == st.previous_time()) return st.previous_state()[i];
+  return st.dense(t, i);
 }
 
 // Event: impact, the centre crossing the contact plane y = 1/2 downward (the bed of the uniform law;
@@ -39,11 +79,11 @@ struct ImpactEvent {
   [[gnu::always_inline]] static ImpactEvent locate_in(const Stepper& st, double t0, double te) {
     const auto height = [&](double t) { return st.dense(t, 1) - 0.5; };
     const auto vertical = [&](double t) { return st.dense(t, 3); };
-    const double g_end = height(te);
+    const double g_end = value_at(st, te, 1) - 0.5;
     if (!(g_end < 0.0)) return {false, te};
-    double ta = t0, ga = height(t0);
+    double ta = t0, ga = value_at(st, t0, 1) - 0.5;
     if (ga <= 0.0) {
-      const double va = vertical(t0), vb = vertical(te);
+      const double va = value_at(st, t0, 3), vb = value_at(st, te, 3);
       ta = va > 0.0 && vb <= 0.0 ? locate(vertical, t0, te, va, vb) : t0;
       ga = height(ta);
     }
@@ -123,7 +163,7 @@ class BedContactEvent {
 // Events: the grain's top above the water surface, and the hop time limit; checked at t_end.
 template <class Stepper>
 [[gnu::always_inline]] inline std::optional<FlightStatus> surface_or_time_limit(const FlightSetup& m, const Stepper& st, double t_end) {
-  if (st.dense(t_end, 1) > m.top) return FlightStatus::AboveSurface;
+  if (value_at(st, t_end, 1) > m.top) return FlightStatus::AboveSurface;
   if (t_end > m.scene.integrator.max_hop_time) return FlightStatus::Suspended;
   return std::nullopt;
 }
@@ -179,10 +219,12 @@ struct ApexObserver {
   template <class Stepper>
   [[gnu::always_inline]] void observe(const Stepper& st, double t0, double t_end) {
     const auto vertical = [&](double t) { return st.dense(t, 3); };
-    const double v_start = vertical(t0), v_end = vertical(t_end);
-    if (v_start > 0.0 && v_end <= 0.0 && t_end > t0)
-      y_max = std::max(y_max, st.dense(locate(vertical, t0, t_end, v_start, v_end), 1));
-    y_max = std::max(y_max, st.dense(t_end, 1));
+    const double v_end = value_at(st, t_end, 3);
+    if (v_end <= 0.0 && t_end > t0) {
+      const double v_start = value_at(st, t0, 3);
+      if (v_start > 0.0) y_max = std::max(y_max, st.dense(locate(vertical, t0, t_end, v_start, v_end), 1));
+    }
+    y_max = std::max(y_max, value_at(st, t_end, 1));
   }
 };
 

@@ -3,7 +3,7 @@
 // (docs/flight.md). Their interface is what the flight loop (flight/loop.hpp) needs of a stepper:
 //   Stepper(rtol, atol, controlled);
 //   initialize(sys, x0, t0, h0); step(sys) -> StepStatus; previous_time(), current_time(),
-//   state(), dense(t, i) (component i of the dense output at t in [previous, current]),
+//   state(), previous_state(), dense(t, i) (component i of the dense output at t in [previous, current]),
 //   limit_next_step(h), evaluations().
 // A system is a callable sys(const State& x, State& dxdt, double t); no heap, no std::function.
 // One class, ExplicitRungeKutta, runs every pair from its tableau (numerics/tableaus.hpp); the three pairs:
@@ -205,6 +205,7 @@ class ExplicitRungeKutta {
   double previous_time() const { return t_old_; }
   double current_time() const { return t_; }
   const State& state() const { return x_; }
+  const State& previous_state() const { return x_old_; }  // the dense output at previous_time()
   std::uint64_t evaluations() const { return evaluations_; }
   std::uint64_t rejections() const { return rejections_; }
 

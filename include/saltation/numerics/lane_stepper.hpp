@@ -81,6 +81,12 @@ class LaneDormandPrince {
     for (std::size_t i = 0; i < N; ++i) s[i] = x_[i][j];
     return s;
   }
+  // Lane j's state at previous_time(j): its dense polynomial's constant term.
+  Scalar previous_state(int j) const {
+    Scalar s;
+    for (std::size_t i = 0; i < N; ++i) s[i] = r1_[i][j];
+    return s;
+  }
   double dense(int j, double t, std::size_t i) const {
     const double th = (t - t_old_[j]) / (t_[j] - t_old_[j]), th1 = 1.0 - th;
     return r1_[i][j] + th * (r2_[i][j] + th1 * (r3_[i][j] + th * (r4_[i][j] + th1 * r5_[i][j])));

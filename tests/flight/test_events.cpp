@@ -1,0 +1,214 @@
+// The events' root finder (flight/loop.hpp `locate`) against closed forms, at the ends of its bracket, at
+// multiple roots and without a root; and the impact time and apex height of flights (scalar and lane
+// steppers) against Boost's toms748 on the same dense output.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <boost/math/tools/roots.hpp>
+
+#include "saltation/flight/loop.hpp"
+#include "saltation/numerics/integrator.hpp"
+#include "saltation/numerics/lane_stepper.hpp"
+#include "saltation/flight/lanes.hpp"
+
+using namespace saltation;
+
+namespace {
+// One step [t0, t1] of the exact path y = y0 + v0 t - a t^2 / 2, x = t, in the shape of a stepper.
+struct ParabolaStep {
+  double t0, t1, y0, v0, a;
+  double dense(double t, std::size_t i) const {
+    const std::array<double, 4> x{t, y0 + v0 * t - 0.5 * a * t * t, 1.0, v0 - a * t};
+    return x[i];
+  }
+  double previous_time() const { return t0; }
+  double current_time() const { return t1; }
+  std::array<double, 4> state() const { return at(t1); }
+  std::array<double, 4> previous_state() const { return at(t0); }
+  std::array<double, 4> at(double t) const { return {t, dense(t, 1), 1.0, dense(t, 3)}; }
+  double landing() const { return (v0 + std::sqrt(v0 * v0 + 2.0 * a * (y0 - 0.5))) / a; }  // y = 1/2
+};
+
+// locate(g) on [lo, hi], counting the evaluations.
+template <class G>
+double counted_locate(G g, double lo, double hi, int& evaluations) {
+  evaluations = 0;
+  const auto counted = [&](double t) {
+    ++evaluations;
+    return g(t);
+  };
+  return flight::locate(counted, lo, hi, g(lo), g(hi));
+}
+
+// The root of g to 53 bits by toms748 (the finder the events used before).
+template <class G>
+double toms748(G g, double lo, double hi) {
+  std::uintmax_t iters = 200;
+  const auto r = boost::math::tools::toms748_solve(g, lo, hi, boost::math::tools::eps_tolerance<double>(53), iters);
+  return 0.5 * (r.first + r.second);
+}
+
+constexpr double kTol = 1e-12;  // locate's bracket, relative to the bracket it was given
+
+// A linear-drag projectile, dx/dt = u, du/dt = -k (u - 1), dv/dt = -1 - k v, on T = double or Lane<W>.
+struct LinearDrag {
+  template <class T>
+  void operator()(const std::array<T, 4>& x, std::array<T, 4>& d, T) const {
+    d[0] = x[2];
+    d[1] = x[3];
+    d[2] = -0.3 * (x[2] - 1.0);
+    d[3] = -1.0 - 0.3 * x[3];
+  }
+};
+}  // namespace
+
+TEST_CASE("events: locate finds a parabola's root to 1e-12 of its bracket in a few evaluations", "[flight][events]") {
+  for (const double v0 : {0.05, 1.0, 7.0}) {
+    const ParabolaStep path{0.0, 0.0, 0.5, v0, 1.3};
+    const double exact = path.landing();
+    const auto height = [&](double t) { return path.dense(t, 1) - 0.5; };
+    for (const double from : {0.3, 0.7, 0.95, 0.999}) {
+      for (const double width : {0.01, 0.2, 1.0}) {
+        const double lo = from * exact, hi = std::max(lo + width * exact, exact * 1.000001);
+        int evaluations = 0;
+        const double t = counted_locate(height, lo, hi, evaluations);
+        INFO("v0 " << v0 << " from " << from << " width " << width);
+        CHECK(t >= lo);
+        CHECK(t <= hi);
+        CHECK(std::abs(t - exact) <= kTol * (hi - lo) + 4e-16 * exact);
+        CHECK(evaluations <= 9);  // 3 to 6 for a bracket of a step
+      }
+    }
+  }
+}
+
+TEST_CASE("events: locate at the ends of its bracket stays inside it", "[flight][events]") {
+  const auto line = [](double r) { return [r](double t) { return r - t; }; };
+  int evaluations = 0;
+  SECTION("a zero at an end is returned without a search") {
+    CHECK(counted_locate(line(2.0), 2.0, 3.0, evaluations) == 2.0);
+    CHECK(evaluations == 0);
+    CHECK(counted_locate(line(3.0), 2.0, 3.0, evaluations) == 3.0);
+    CHECK(evaluations == 0);
+  }
+  SECTION("roots a few ulps inside either end") {
+    for (const double r : {std::nextafter(2.0, 3.0), 2.0 + 1e-14, 3.0 - 1e-14, std::nextafter(3.0, 2.0)}) {
+      const auto g = [r](double t) { return std::atan(5.0 * (r - t)) + 0.2 * (r - t) * (r - t) * (r - t); };
+      const double t = counted_locate(g, 2.0, 3.0, evaluations);
+      CHECK(t >= 2.0);
+      CHECK(t <= 3.0);
+      CHECK(std::abs(t - r) <= kTol);
+      CHECK(evaluations <= 12);
+    }
+  }
+}
+
+TEST_CASE("events: locate at multiple roots, a jump, and a bracket of a few ulps", "[flight][events]") {
+  int evaluations = 0;
+  const double r = 0.3;
+  SECTION("triple and quintic roots: within the tolerance, in bounded evaluations") {
+    const auto cubic = [r](double t) { return -(t - r) * (t - r) * (t - r); };
+    const auto quintic = [r](double t) { return std::pow(r - t, 5.0); };
+    CHECK(std::abs(counted_locate(cubic, 0.1, 1.1, evaluations) - r) <= kTol);
+    CHECK(evaluations <= 2 * 41 + 4);  // twice bisection's count to 1e-12
+    CHECK(std::abs(counted_locate(quintic, -0.5, 0.4, evaluations) - r) <= kTol);
+    CHECK(evaluations <= 2 * 41 + 4);
+  }
+  SECTION("a tangential crossing, -(t - r)|t - r|: linear convergence from both sides") {
+    const auto g = [r](double t) { return -(t - r) * std::abs(t - r); };
+    CHECK(std::abs(counted_locate(g, 0.0, 1.0, evaluations) - r) <= kTol);
+    CHECK(evaluations <= 120);
+  }
+  SECTION("a jump: the bisection safeguard closes the bracket on it") {
+    const auto g = [r](double t) { return t < r ? 1.0 : -1.0; };
+    CHECK(std::abs(counted_locate(g, 0.0, 1.0, evaluations) - r) <= kTol);
+  }
+  SECTION("a bracket a few ulps wide at t ~ 1e4") {
+    const double lo = 1e4, hi = lo + 8.0 * std::numeric_limits<double>::epsilon() * lo;
+    const double t = counted_locate([&](double t) { return lo + 3e-12 - t; }, lo, hi, evaluations);
+    CHECK(t >= lo);
+    CHECK(t <= hi);
+  }
+}
+
+TEST_CASE("events: the parabola's impact and apex, and no event where there is no root", "[flight][events]") {
+  const ParabolaStep rise{0.0, 1.0, 0.5, 2.0, 1.0};  // apex at t = 2, y = 2.5; lands at t = 4
+  flight::ApexObserver apex{0.5};
+  apex.observe(rise, 0.0, 1.0);  // rising only: its end
+  CHECK(apex.y_max == rise.dense(1.0, 1));
+  const ParabolaStep over{1.0, 3.5, 0.5, 2.0, 1.0};
+  apex.observe(over, 1.0, 3.5);
+  CHECK(apex.y_max == Approx(2.5).epsilon(1e-15));
+  CHECK_FALSE(flight::ImpactEvent::locate_in(over, 1.0, 3.5).landed);
+  const ParabolaStep land{3.5, 4.4, 0.5, 2.0, 1.0};
+  const flight::ImpactEvent impact = flight::ImpactEvent::locate_in(land, 3.5, 4.4);
+  REQUIRE(impact.landed);
+  CHECK(std::abs(impact.t - 4.0) <= kTol * 0.9 + 1e-15);
+  SECTION("a path touching the plane from above lands nowhere") {
+    const ParabolaStep touch{-1.0, 1.0, 0.5, 0.0, -1.0};  // y = 1/2 + t^2 / 2: its lowest point on the plane
+    CHECK_FALSE(flight::ImpactEvent::locate_in(touch, -1.0, 1.0).landed);
+  }
+  SECTION("a takeoff from the plane lands only past its apex") {
+    const ParabolaStep hop{0.0, 5.0, 0.5, 2.0, 1.0};
+    const flight::ImpactEvent whole = flight::ImpactEvent::locate_in(hop, 0.0, 5.0);
+    REQUIRE(whole.landed);
+    CHECK(std::abs(whole.t - 4.0) <= kTol * 5.0 + 1e-15);
+  }
+}
+
+TEST_CASE("events: a flight's impact time and apex height agree with toms748 on its dense output", "[flight][events]") {
+  DormandPrince<4> st(1e-4, 1e-7, 4);
+  const LinearDrag sys;
+  st.initialize(sys, {0.0, 0.5, 1.5, 2.0}, 0.0, 0.05);
+  flight::ApexObserver apex{0.5};
+  double apex_reference = 0.5;
+  for (int steps = 0; steps < 100; ++steps) {
+    REQUIRE(st.step(sys) == StepStatus::Accepted);
+    const double t0 = st.previous_time(), t1 = st.current_time();
+    const auto vertical = [&](double t) { return st.dense(t, 3); };
+    if (vertical(t0) > 0.0 && vertical(t1) <= 0.0)
+      apex_reference = st.dense(toms748(vertical, t0, t1), 1);
+    apex.observe(st, t0, t1);
+    const flight::ImpactEvent impact = flight::ImpactEvent::locate_in(st, t0, t1);
+    if (!impact.landed) continue;
+    const double reference = toms748([&](double t) { return st.dense(t, 1) - 0.5; }, t0, t1);
+    CHECK(std::abs(impact.t - reference) <= kTol * (t1 - t0));
+    CHECK(std::abs(apex.y_max - apex_reference) <= 1e-14);
+    CHECK(apex_reference > 1.0);
+    CHECK(steps > 3);
+    return;
+  }
+  FAIL("no landing");
+}
+
+TEST_CASE("events: lane flights' impacts agree with toms748 on each lane's dense output", "[flight][events][lanes]") {
+  constexpr int W = 4;
+  LaneDormandPrince<4, W> lanes(1e-4, 1e-7, 4);
+  const LinearDrag sys;
+  for (int j = 0; j < W; ++j) {
+    const std::array<double, 4> x{0.0, 0.5, 1.0 + j, 0.5 + 0.7 * j};
+    std::array<double, 4> dx;
+    sys(x, dx, 0.0);
+    lanes.start_lane(j, x, dx, 0.0, 0.05);
+  }
+  int landed = 0;
+  std::array<bool, W> done{};
+  for (int attempts = 0; attempts < 1000 && landed < W; ++attempts) {
+    const LaneMask<W> accepted = lanes.try_step(sys);
+    for (int j = 0; j < W; ++j) {
+      if (done[j] || !accepted[j]) continue;
+      const flight::LaneView<LaneDormandPrince<4, W>> view{lanes, j};
+      const double t0 = view.previous_time(), t1 = view.current_time();
+      const flight::ImpactEvent impact = flight::ImpactEvent::locate_in(view, t0, t1);
+      if (!impact.landed) continue;
+      const double reference = toms748([&](double t) { return view.dense(t, 1) - 0.5; }, t0, t1);
+      CHECK(std::abs(impact.t - reference) <= kTol * (t1 - t0));
+      done[j] = true;
+      ++landed;
+    }
+  }
+  CHECK(landed == W);
+}
