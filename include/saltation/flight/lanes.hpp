@@ -79,8 +79,8 @@ class LaneFlights {
           continue;
         }
         lanes_[j].tries = 0;
-        if (const auto status = events(j))
-          active -= end_flight(feeder, j, *status);
+        if (FlightStatus status{}; events(j, status))
+          active -= end_flight(feeder, j, status);
         else
           fluid_clock(j);
       }
@@ -135,8 +135,9 @@ class LaneFlights {
            lanes_[j].tries >= 100;
   }
 
-  // After lane j's accepted step: the impact, the apex, the surface and the time limit (integrate_flight).
-  std::optional<FlightStatus> events(int j) {
+  // After lane j's accepted step: the impact, the apex, the surface and the time limit (integrate_flight);
+  // true when the flight ends, with its status (no std::optional: its return stalled store forwarding).
+  bool events(int j, FlightStatus& status) {
     LaneState& l = lanes_[j];
     LaneView<St> view{st_, j};
     ++l.f.steps;
@@ -144,10 +145,16 @@ class LaneFlights {
     const ImpactEvent impact = ImpactEvent::locate_in(view, t0, t1);
     l.t_end = impact.t;
     l.apex.observe(view, t0, l.t_end);
-    if (impact.landed) return FlightStatus::Landed;
-    if (const auto status = surface_or_time_limit(m_, view, l.t_end)) return status;
+    if (impact.landed) {
+      status = FlightStatus::Landed;
+      return true;
+    }
+    if (const auto end = surface_or_time_limit(m_, view, l.t_end)) {
+      status = *end;
+      return true;
+    }
     ImpactEvent::limit_next_step(view);
-    return std::nullopt;
+    return false;
   }
 
   // Hands lane j's flight to the feeder and refills the lane; returns 1 when the lane has gone idle.
