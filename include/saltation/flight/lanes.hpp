@@ -59,7 +59,7 @@ class LaneFlights {
   using St = LaneDormandPrince<Sys::N, W>;
   LaneFlights(const FlightSetup& m, const Sys& sys)
       : m_(m), sys_(sys), st_(m.scene.integrator.rtol, m.scene.integrator.atol, 4) {
-    if constexpr (kTurbulent) sys_.flow.path = paths_.data();  // lane j sees paths_[j]
+    if constexpr (kTurbulent) sys_.flow.lanes = &lane_paths_;  // lane j sees paths_[j], as lane vectors
   }
 
   void run(LaneFeeder& feeder) {
@@ -113,6 +113,7 @@ class LaneFlights {
       if (t >= path.t_to - 1e-12 * std::max(1.0, path.t_to)) {
         const typename Sys::State x = view.state();
         path.next(sys_.flow.turbulence, x[1], *lanes_[j].job.engine);
+        lane_paths_.load(j, path);
         ++lanes_[j].f.fluid_samples;
         lanes_[j].f.rhs_evaluations += view.evaluations();
         restart(j, x, t, std::max(t - view.previous_time(), 1e-6));
@@ -178,6 +179,7 @@ class LaneFlights {
       paths_[j] = *job.fluid;
       TurbulentFlow flow = sys_.flow;
       start_hop(flow, paths_[j], *job.engine);
+      lane_paths_.load(j, paths_[j]);
     }
     restart(j, x, 0.0, 0.05);
     if constexpr (kTurbulent) st_.limit_next_step(j, paths_[j].t_to - 0.0);
@@ -185,10 +187,11 @@ class LaneFlights {
   }
 
   const FlightSetup& m_;
-  Sys sys_;  // its flow's path points at paths_ (turbulent flows)
+  Sys sys_;  // its flow's lanes point at lane_paths_ (turbulent flows)
   St st_;
   std::array<LaneState, W> lanes_{};
   std::array<FluidPath, W> paths_{};  // each lane's copy of its grain's fluid path during a hop
+  LaneFluidPaths lane_paths_;          // paths_ as lane vectors, for the right-hand side on Lane<W>
 };
 
 // Whether a system can fly in lanes: memoryless terms.

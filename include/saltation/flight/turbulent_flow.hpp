@@ -11,10 +11,28 @@
 
 namespace saltation::flight {
 
+// The lanes' fluid paths as lane vectors (at most 8 lanes, structure of arrays): lane j holds a copy of its
+// FluidPath's interval, reloaded by flight/lanes.hpp at each refill and sample, so that the lanes' fluctuation
+// seen is vector code.
+struct LaneFluidPaths {
+  alignas(64) double w[8]{}, c[8]{}, t_from[8]{}, rate_w[8]{}, rate_c[8]{};  // from, t_from and rate()
+  void load(int j, const FluidPath& p) {
+    const FluidSample r = p.rate();
+    w[j] = p.from.w, c[j] = p.from.c, t_from[j] = p.t_from, rate_w[j] = r.w, rate_c[j] = r.c;
+  }
+  template <int W>
+  static Lane<W> lanes(const double (&a)[8]) {
+    Lane<W> l;
+    for (int j = 0; j < W; ++j) l[j] = a[j];
+    return l;
+  }
+};
+
 struct TurbulentFlow {
   LogLawFlow mean;
   OpenChannelTurbulence turbulence;
   FluidPath* path = nullptr;  // the hop's fluid seen: set per hop, advanced by FluidClock at its sample times
+  const LaneFluidPaths* lanes = nullptr;  // the same for Lane<W> evaluations (set by flight/lanes.hpp)
 
   template <class T>
   T velocity(const T& y) const { return mean.velocity(y); }  // the mean part
@@ -35,38 +53,41 @@ inline double streamwise(const TurbulentFlow& f, double y, double uhat) {
 // The fluctuation seen at height y, vertical velocity v, time t: u' = sigma_u(y) uhat, v' = sigma_v(y) w, with
 // uhat = rho(y) w + sqrt(1 - rho^2) c from the path's interpolated state (w, c), and its time derivative along
 // the grain's path, d/dt [sigma(y(t)) state(y(t), t)] = sigma * state rate + dsigma/dy v state (+ drho/dy for uhat).
-struct Fluctuation {
-  double u, v;        // u', v'
-  double du, dv;      // their time derivatives along the path
-  double uhat;        // u' / sigma_u at the centre (lift scales it by sigma_u at the top and bottom)
+template <class T>
+struct FluctuationOf {
+  T u, v;    // u', v'
+  T du, dv;  // their time derivatives along the path
+  T uhat;    // u' / sigma_u at the centre (lift scales it by sigma_u at the top and bottom)
 };
+using Fluctuation = FluctuationOf<double>;
+template <int W>
+using LaneFluctuation = FluctuationOf<Lane<W>>;
 
-inline Fluctuation fluctuation_seen(const TurbulentFlow& f, double y, double v, double t) {
-  const OpenChannelTurbulence::Local l = f.turbulence.local(y);
-  const FluidSample s = f.path->at(t), r = f.path->rate();
-  const double rho = l.correlation, q = std::sqrt(1.0 - rho * rho);
-  const double uhat = rho * s.w + q * s.c;
-  const double uhat_rate = rho * r.w + q * r.c + l.dcorrelation_dy * v * (s.w - rho / q * s.c);
-  return {l.sigma_u * uhat, l.sigma_v * s.w, l.dsigma_u_dy * v * uhat + l.sigma_u * uhat_rate,
-          l.dsigma_v_dy * v * s.w + l.sigma_v * r.w, uhat};
+// The formula above from the profiles at y and the path's state (w, c) and rate (rw, rc), for double or Lane<W>.
+template <class T>
+[[gnu::always_inline]] inline FluctuationOf<T> fluctuation_from(const OpenChannelTurbulence::LocalOf<T>& l,
+                                                                const T& w, const T& c, const T& rw, const T& rc,
+                                                                const T& v) {
+  using std::sqrt;
+  const T rho = l.correlation, q = sqrt(1.0 - rho * rho);
+  const T uhat = rho * w + q * c;
+  const T uhat_rate = rho * rw + q * rc + l.dcorrelation_dy * v * (w - rho / q * c);
+  return {l.sigma_u * uhat, l.sigma_v * w, l.dsigma_u_dy * v * uhat + l.sigma_u * uhat_rate,
+          l.dsigma_v_dy * v * w + l.sigma_v * rw, uhat};
 }
 
-// The same for W lanes, lane j on path[j] (the lanes point `path` at an array of W paths, flight/lanes.hpp):
-// each lane runs the scalar formula above, so the bits do not depend on the width.
-template <int W>
-struct LaneFluctuation {
-  Lane<W> u, v, du, dv, uhat;
-};
+inline Fluctuation fluctuation_seen(const TurbulentFlow& f, double y, double v, double t) {
+  const FluidSample s = f.path->at(t), r = f.path->rate();
+  return fluctuation_from(f.turbulence.local(y), s.w, s.c, r.w, r.c, v);
+}
+
+// The same for W lanes on f.lanes, all in vector code (rhs_exp: the same bits at every width); the state is
+// interpolated as from + (t - t_from) rate.
 template <int W>
 LaneFluctuation<W> fluctuation_seen(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& v, const Lane<W>& t) {
-  LaneFluctuation<W> r;
-  for (int j = 0; j < W; ++j) {
-    TurbulentFlow one = f;
-    one.path = f.path + j;
-    const Fluctuation s = fluctuation_seen(one, y[j], v[j], t[j]);
-    r.u[j] = s.u, r.v[j] = s.v, r.du[j] = s.du, r.dv[j] = s.dv, r.uhat[j] = s.uhat;
-  }
-  return r;
+  const LaneFluidPaths& p = *f.lanes;
+  const Lane<W> rw = p.lanes<W>(p.rate_w), rc = p.lanes<W>(p.rate_c), dt = t - p.lanes<W>(p.t_from);
+  return fluctuation_from(f.turbulence.local(y), p.lanes<W>(p.w) + dt * rw, p.lanes<W>(p.c) + dt * rc, rw, rc, v);
 }
 template <int W>
 Lane<W> streamwise(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& uhat) {

@@ -33,22 +33,26 @@ struct OpenChannelTurbulence {
   double top;         // H / D, the water surface above the crest
   double viscosity;   // nu / (U D)
 
-  // The profiles and their height derivatives at y, from one exponential (the flight's right-hand side).
-  struct Local {
-    double sigma_u, sigma_v, dsigma_u_dy, dsigma_v_dy, correlation, dcorrelation_dy;
+  // The profiles and their height derivatives at y, from one exponential (the flight's right-hand side), for
+  // double (std::exp) or Lane<W> (fast_exp, one per lane vector: the same bits at every width).
+  template <class T>
+  struct LocalOf {
+    T sigma_u, sigma_v, dsigma_u_dy, dsigma_v_dy, correlation, dcorrelation_dy;
   };
-  inline Local local(double y) const;
+  using Local = LocalOf<double>;
+  template <class T>
+  LocalOf<T> local(const T& y) const;
 
   // z = y + d, at least 1e-3 (the zero plane is never reached by a centre)
   double height(double y) const { return std::max(y + zero_plane, 1e-3); }
-  double xi(double y) const { return std::min(height(y) / (top + zero_plane), 1.0); }  // z / (H + d), in (0, 1]
+  double xi(double y) const { return xi_at(y); }  // z / (H + d), in (0, 1]
   double sigma_u(double y) const { return sigma_u_at(y); }
   // sigma_u = intensity_u u* e^-xi for double or Lane<W> (the lanes' lift evaluates it per lane at once).
   template <class T>
-  T sigma_u_at(const T& y) const {
-    const T z = lane_max(y + zero_plane, T(1e-3)), x = lane_min(z / (top + zero_plane), T(1.0));
-    return intensity_u * shear * rhs_exp(-decay * x);
-  }
+  T sigma_u_at(const T& y) const { return intensity_u * shear * rhs_exp(-decay * xi_at(y)); }
+  // xi(y) for double or Lane<W>.
+  template <class T>
+  T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) / (top + zero_plane), T(1.0)); }
   double sigma_v(double y) const;
   double dsigma_u_dy(double y) const;
   double dsigma_v_dy(double y) const;
@@ -61,14 +65,15 @@ struct OpenChannelTurbulence {
 };
 
 // rho = -u*^2 S / (sigma_u sigma_v), S = 1 - min(xi, xi_max), so d ln|rho| / dxi = S'/S + 2 decay.
-OpenChannelTurbulence::Local OpenChannelTurbulence::local(double y) const {
-  const double span = top + zero_plane, x = xi(y);
-  const double e = std::exp(-decay * x), su = intensity_u * shear * e, sv = intensity_v * shear * e;
-  const double stress = 1.0 - std::min(x, xi_max), rho = -shear * shear * stress / (su * sv);
-  const bool inside = x < 1.0;
-  const double dxi = inside ? 1.0 / span : 0.0;
-  return {su, sv, -decay * su * dxi, -decay * sv * dxi, rho,
-          rho * ((x < xi_max ? -1.0 / stress : 0.0) + 2.0 * decay) * dxi};
+template <class T>
+OpenChannelTurbulence::LocalOf<T> OpenChannelTurbulence::local(const T& y) const {
+  const double span = top + zero_plane;
+  const T x = xi_at(y);
+  const T e = rhs_exp(-decay * x), su = intensity_u * shear * e, sv = intensity_v * shear * e;
+  const T stress = 1.0 - lane_min(x, T(xi_max)), rho = -shear * shear * stress / (su * sv);
+  const T dxi = select(x < 1.0, T(1.0 / span), T(0.0));
+  const T dlog_stress = select(x < xi_max, -1.0 / stress, T(0.0));
+  return {su, sv, -decay * su * dxi, -decay * sv * dxi, rho, rho * (dlog_stress + 2.0 * decay) * dxi};
 }
 
 // The normalised state of the fluid seen: w = v' / sigma_v and the independent streamwise part c.

@@ -1,0 +1,109 @@
+// The lanes' fluctuation seen (flight/turbulent_flow.hpp on Lane<W>): vector code with the same bits at every
+// width, and the scalar formula's values up to the last bits of fast_exp against std::exp.
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cstring>
+
+#include "saltation/flight/setup.hpp"
+#include "saltation/flight/turbulent_flow.hpp"
+#include "../test_support.hpp"
+
+using namespace saltation;
+using namespace saltation::flight;
+
+namespace {
+constexpr int kLanes = 8;
+
+struct Fixture {
+  Scene scene = testing::sand_log_law();
+  FlightSetup m = make_flight_setup(scene);
+  OpenChannelTurbulence turbulence = make_turbulence(scene, m.U);
+  std::array<FluidPath, kLanes> paths{};
+  // Heights over every branch of the profiles: below the zero plane's floor, the log layer, above xi_max, above
+  // the surface; times inside each lane's interval.
+  std::array<double, kLanes> y{}, v{}, t{};
+  Fixture() {
+    scene.flow.turbulence = Turbulence::NezuNakagawa;
+    const double top = turbulence.top, d = turbulence.zero_plane;
+    const std::array<double, kLanes> heights = {-d - 1.0, 0.5, 1.3, 4.0, 0.97 * (top + d) - d, 0.999 * (top + d) - d,
+                                              top + 3.0, 2.2};
+    Engine engine = make_stream(11, 0);
+    for (int j = 0; j < kLanes; ++j) {
+      paths[j] = start_fluid_path(turbulence, 0.5, engine);
+      for (int k = 0; k < j; ++k) paths[j].next(turbulence, heights[j], engine);
+      y[j] = heights[j];
+      v[j] = 0.3 - 0.1 * j;
+      t[j] = paths[j].t_from + (0.1 + 0.1 * j) * (paths[j].t_to - paths[j].t_from);
+    }
+  }
+  // The fluctuation seen by lanes [first, first + W) in a width-W evaluation.
+  template <int W>
+  LaneFluctuation<W> seen(int first) const {
+    LaneFluidPaths lanes;
+    Lane<W> yl, vl, tl;
+    for (int j = 0; j < W; ++j) {
+      lanes.load(j, paths[first + j]);
+      yl[j] = y[first + j], vl[j] = v[first + j], tl[j] = t[first + j];
+    }
+    TurbulentFlow flow{make_log_law(scene, m.U), turbulence, nullptr, &lanes};
+    return fluctuation_seen(flow, yl, vl, tl);
+  }
+};
+
+template <int W>
+std::array<double, 5> field_bits(const LaneFluctuation<W>& f, int j) {
+  return {f.u[j], f.v[j], f.du[j], f.dv[j], f.uhat[j]};
+}
+}  // namespace
+
+TEST_CASE("lanes' fluctuation seen: widths 1, 2, 4 and 8 give the same bits lane by lane", "[flight][turbulence][lanes]") {
+  const Fixture fx;
+  const LaneFluctuation<8> wide = fx.seen<8>(0);
+  for (int j = 0; j < kLanes; ++j) {
+    const auto w8 = field_bits(wide, j);
+    const auto w1 = field_bits(fx.seen<1>(j), 0);
+    const auto w2 = field_bits(fx.seen<2>(j / 2 * 2), j % 2);
+    const auto w4 = field_bits(fx.seen<4>(j / 4 * 4), j % 4);
+    CHECK(std::memcmp(w8.data(), w1.data(), sizeof w1) == 0);
+    CHECK(std::memcmp(w8.data(), w2.data(), sizeof w2) == 0);
+    CHECK(std::memcmp(w8.data(), w4.data(), sizeof w4) == 0);
+  }
+}
+
+TEST_CASE("lanes' fluctuation seen: the scalar formula (std::exp, the path's own interpolation) to 1e-13",
+          "[flight][turbulence][lanes]") {
+  Fixture fx;
+  const LaneFluctuation<8> wide = fx.seen<8>(0);
+  for (int j = 0; j < kLanes; ++j) {
+    const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &fx.paths[j]};
+    const Fluctuation s = fluctuation_seen(flow, fx.y[j], fx.v[j], fx.t[j]);
+    const auto lane = field_bits(wide, j);
+    const std::array<double, 5> scalar = {s.u, s.v, s.du, s.dv, s.uhat};
+    for (int i = 0; i < 5; ++i) CHECK(lane[i] == Approx(scalar[i]).epsilon(1e-13).margin(1e-15));
+  }
+}
+
+TEST_CASE("turbulence profiles on lanes: local(Lane<W>) matches local(double) on every branch", "[physics][turbulence]") {
+  const Fixture fx;
+  const OpenChannelTurbulence& t = fx.turbulence;
+  Lane<8> y;
+  for (int j = 0; j < kLanes; ++j) y[j] = fx.y[j];
+  const auto l = t.local(y);
+  for (int j = 0; j < kLanes; ++j) {
+    const OpenChannelTurbulence::Local s = t.local(fx.y[j]);
+    CHECK(l.sigma_u[j] == Approx(s.sigma_u).epsilon(1e-14));
+    CHECK(l.sigma_v[j] == Approx(s.sigma_v).epsilon(1e-14));
+    CHECK(l.dsigma_u_dy[j] == Approx(s.dsigma_u_dy).epsilon(1e-14));
+    CHECK(l.dsigma_v_dy[j] == Approx(s.dsigma_v_dy).epsilon(1e-14));
+    CHECK(l.correlation[j] == Approx(s.correlation).epsilon(1e-14));
+    CHECK(l.dcorrelation_dy[j] == Approx(s.dcorrelation_dy).epsilon(1e-14));
+    CHECK(l.sigma_u[j] == Approx(t.sigma_u(fx.y[j])).epsilon(1e-14));
+  }
+  // The branches: no slope above the surface, no stress slope between xi_max and the surface, both below.
+  CHECK(l.dsigma_u_dy[6] == 0.0);
+  CHECK(l.dcorrelation_dy[6] == 0.0);
+  CHECK(l.dcorrelation_dy[5] == Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[5] / (t.top + t.zero_plane)));
+  CHECK(l.dcorrelation_dy[4] == Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[4] / (t.top + t.zero_plane)));
+  CHECK(l.dcorrelation_dy[2] != Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[2] / (t.top + t.zero_plane)));
+}
