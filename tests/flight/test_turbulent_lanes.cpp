@@ -2,9 +2,12 @@
 // width, and the scalar formula's values up to the last bits of fast_exp against std::exp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstring>
+#include <cmath>
 
+#include "saltation/flight/lanes.hpp"
 #include "saltation/flight/setup.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
 #include "../test_support.hpp"
@@ -106,4 +109,47 @@ TEST_CASE("turbulence profiles on lanes: local(Lane<W>) matches local(double) on
   CHECK(l.dcorrelation_dy[5] == Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[5] / (t.top + t.zero_plane)));
   CHECK(l.dcorrelation_dy[4] == Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[4] / (t.top + t.zero_plane)));
   CHECK(l.dcorrelation_dy[2] != Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[2] / (t.top + t.zero_plane)));
+}
+
+TEST_CASE("lanes at a fluid sample: the patched first stage is a full evaluation on the new path to 1e-15",
+          "[flight][turbulence][lanes]") {
+  Fixture fx;
+  using Turb = System<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration>;
+  using Dry = System<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift>;  // no added-mass term
+  const FlightSetup mt = make_flight_setup(fx.scene);
+  REQUIRE(mt.params.fluid_accel != 0.0);
+  Engine engine = make_stream(12, 0);
+  double worst = 0.0;
+  for (int j = 0; j < kLanes; ++j) {
+    FluidPath path = fx.paths[j];
+    // Dyadic samples, so that the path's interpolation reaches `to` exactly at t_to: the fluctuation seen is then
+    // continuous to the bit at the sample and the test sees the patch's rounding alone.
+    path.from = {0.75 - 0.25 * j, 0.5};
+    path.to = {-0.5, 0.25 * j - 1.0};
+    const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &path};
+    const Turb sys(mt, flow);
+    const Dry dry(mt, flow);
+    const Turb::State x{3.0, fx.y[j], 4.0 - 0.5 * j, fx.v[j]};
+    const double t = path.t_to;
+    Turb::State before{}, full{}, patched{}, dry_before{}, dry_after{};
+    sys(x, before, t);
+    dry(x, dry_before, t);
+    const FluidSample rate_before = path.rate();
+    path.next(fx.turbulence, x[1], engine);
+    sys(x, full, t);
+    dry(x, dry_after, t);
+    patched = before;
+    after_fluid_sample(sys, x, t, rate_before, path.rate(), patched);
+    Dry::State dry_patched = dry_before;
+    after_fluid_sample(dry, x, t, rate_before, path.rate(), dry_patched);
+    CHECK(std::memcmp(patched.data(), before.data(), 2 * sizeof(double)) == 0);  // positions' rates unchanged
+    CHECK(full[3] != before[3]);  // the sample does change the acceleration...
+    for (int i = 0; i < 4; ++i) {
+      worst = std::max(worst, std::abs(patched[i] - full[i]) / std::max(1.0, std::abs(full[i])));
+      CHECK(dry_patched[i] == dry_before[i]);  // ... only through the added-mass term
+      CHECK(dry_after[i] == Approx(dry_before[i]).epsilon(1e-15).margin(1e-15));
+    }
+  }
+  INFO("worst relative difference " << worst);
+  CHECK(worst <= 1e-15);
 }

@@ -9,6 +9,8 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <type_traits>
 
 #include "saltation/flight/compose.hpp"
 #include "saltation/flight/loop.hpp"
@@ -52,6 +54,30 @@ struct LaneView {
   void limit_next_step(double h) { st.limit_next_step(lane, h); }
   std::uint64_t evaluations() const { return st.evaluations(lane); }
 };
+
+template <class T, class Tuple>
+struct tuple_has : std::false_type {};
+template <class T, class... U>
+struct tuple_has<T, std::tuple<U...>> : std::bool_constant<(std::is_same_v<T, U> || ...)> {};
+
+// The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), and
+// the path's rates before and after: the fluctuation seen is continuous at the sample, its rate enters only the
+// added-mass term's Du_f/Dt (memoryless systems: Basset's d u_f/dt does not fly in lanes), and linearly, so dx
+// changes by that term's change alone, without an evaluation (tests/flight/test_turbulent_lanes.cpp compares it
+// with one).
+template <class Sys>
+void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t, const FluidSample& before,
+                        const FluidSample& after, typename Sys::State& dx) {
+  static_assert(!Sys::has_history, "a history term sees the rate along the particle path too");
+  if constexpr (tuple_has<FluidAcceleration, decltype(sys.terms)>::value) {
+    const auto jump = fluctuation_rate_jump(sys.flow.turbulence, x[1], {after.w - before.w, after.c - before.c});
+    const Point<TurbulentFlow> p{sys.flow, x.data(), x[1], x[2], x[3], 0.0, 0.0, 0.0, 0.0, jump[0], jump[1], 0.0, t};
+    double ax = 0.0, ay = 0.0;
+    std::get<FluidAcceleration>(sys.terms).add(p, ax, ay);
+    dx[2] += ax * sys.inv_mass;
+    dx[3] += ay * sys.inv_mass;
+  }
+}
 
 template <int W, class Sys>
 class LaneFlights {
@@ -104,22 +130,23 @@ class LaneFlights {
     one(x, dx, t);
   }
 
-  // FluidClock<TurbulentFlow>::after_step for lane j: at a sample time draw the next sample and restart.
+  // FluidClock<TurbulentFlow>::after_step for lane j: at a sample time draw the next sample and carry on with
+  // the step size the controller proposed; only the first stage changes (after_fluid_sample), no restart.
   void fluid_clock(int j) {
     if constexpr (kTurbulent) {
       FluidPath& path = paths_[j];
-      LaneView<St> view{st_, j};
-      const double t = view.current_time();
+      const double t = st_.current_time(j);
       if (t >= path.t_to - 1e-12 * std::max(1.0, path.t_to)) {
-        const typename Sys::State x = view.state();
+        const typename Sys::State x = st_.state(j);
+        const FluidSample before = path.rate();
         path.next(sys_.flow.turbulence, x[1], *lanes_[j].job.engine);
         lane_paths_.load(j, path);
         ++lanes_[j].f.fluid_samples;
-        lanes_[j].f.rhs_evaluations += view.evaluations();
-        restart(j, x, t, std::max(t - view.previous_time(), 1e-6));
-        ImpactEvent::limit_next_step(view);
+        typename Sys::State dx = st_.derivative(j);
+        after_fluid_sample(sys_, x, t, before, path.rate(), dx);
+        st_.set_derivative(j, dx);
       }
-      view.limit_next_step(path.t_to - t);
+      st_.limit_next_step(j, path.t_to - t);
     }
   }
   void restart(int j, const typename Sys::State& x, double t, double h) {

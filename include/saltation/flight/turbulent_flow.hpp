@@ -2,6 +2,7 @@
 // The log law plus the near-bed turbulence seen along the grain's path (docs/model.md "Turbulence",
 // docs/flight.md "Turbulence and the adaptive integrator"). A scene without turbulence never instantiates it.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -74,6 +75,14 @@ template <class T>
   const T uhat_rate = rho * rw + q * rc + l.dcorrelation_dy * v * (w - rho / q * c);
   return {l.sigma_u * uhat, l.sigma_v * w, l.dsigma_u_dy * v * uhat + l.sigma_u * uhat_rate,
           l.dsigma_v_dy * v * w + l.sigma_v * rw, uhat};
+}
+
+// The change of the fluctuation's rates (du', dv') at height y when the path's rate changes by d at a sample and
+// the rest stays: fluctuation_from is linear in the rate (rw, rc).
+inline std::array<double, 2> fluctuation_rate_jump(const OpenChannelTurbulence& t, double y, const FluidSample& d) {
+  const OpenChannelTurbulence::Local l = t.local(y);
+  const double rho = l.correlation, q = std::sqrt(1.0 - rho * rho);
+  return {l.sigma_u * (rho * d.w + q * d.c), l.sigma_v * d.w};
 }
 
 inline Fluctuation fluctuation_seen(const TurbulentFlow& f, double y, double v, double t) {

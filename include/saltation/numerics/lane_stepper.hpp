@@ -81,6 +81,16 @@ class LaneDormandPrince {
     for (std::size_t i = 0; i < N; ++i) s[i] = x_[i][j];
     return s;
   }
+  // Lane j's first stage, the right-hand side at current_time (FSAL), and its replacement after a jump of the
+  // right-hand side there (flight/lanes.hpp, at a fluid sample).
+  Scalar derivative(int j) const {
+    Scalar s;
+    for (std::size_t i = 0; i < N; ++i) s[i] = k1_[i][j];
+    return s;
+  }
+  void set_derivative(int j, const Scalar& dx) {
+    for (std::size_t i = 0; i < N; ++i) k1_[i][j] = dx[i];
+  }
   double dense(int j, double t, std::size_t i) const {
     const double th = (t - t_old_[j]) / (t_[j] - t_old_[j]), th1 = 1.0 - th;
     return r1_[i][j] + th * (r2_[i][j] + th1 * (r3_[i][j] + th * (r4_[i][j] + th1 * r5_[i][j])));
