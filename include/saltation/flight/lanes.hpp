@@ -143,7 +143,12 @@ class LaneFlights {
         lane_paths_.load(j, path);
         ++lanes_[j].f.fluid_samples;
         typename Sys::State dx = st_.derivative(j);
-        after_fluid_sample(sys_, x, t, before, path.rate(), dx);
+        if constexpr (Sys::has_history) {  // a history term's rate along the particle path: evaluate afresh
+          rhs(j, x, dx, t);
+          ++lanes_[j].f.rhs_evaluations;
+        } else {
+          after_fluid_sample(sys_, x, t, before, path.rate(), dx);
+        }
         st_.set_derivative(j, dx);
       }
       st_.limit_next_step(j, path.t_to - t);
