@@ -22,7 +22,7 @@ struct LaneFluidPaths {
     w[j] = p.from.w, c[j] = p.from.c, t_from[j] = p.t_from, rate_w[j] = r.w, rate_c[j] = r.c;
   }
   template <int W>
-  static Lane<W> lanes(const double (&a)[8]) {
+  [[gnu::always_inline]] static Lane<W> lanes(const double (&a)[8]) {
     Lane<W> l;
     for (int j = 0; j < W; ++j) l[j] = a[j];
     return l;
@@ -93,13 +93,13 @@ inline Fluctuation fluctuation_seen(const TurbulentFlow& f, double y, double v, 
 // The same for W lanes on f.lanes, all in vector code (rhs_exp: the same bits at every width); the state is
 // interpolated as from + (t - t_from) rate.
 template <int W>
-LaneFluctuation<W> fluctuation_seen(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& v, const Lane<W>& t) {
+[[gnu::always_inline]] inline LaneFluctuation<W> fluctuation_seen(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& v, const Lane<W>& t) {
   const LaneFluidPaths& p = *f.lanes;
   const Lane<W> rw = p.lanes<W>(p.rate_w), rc = p.lanes<W>(p.rate_c), dt = t - p.lanes<W>(p.t_from);
   return fluctuation_from(f.turbulence.local(y), p.lanes<W>(p.w) + dt * rw, p.lanes<W>(p.c) + dt * rc, rw, rc, v);
 }
 template <int W>
-Lane<W> streamwise(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& uhat) {
+[[gnu::always_inline]] inline Lane<W> streamwise(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& uhat) {
   return f.mean.velocity(y) + f.turbulence.sigma_u_at(y) * uhat;
 }
 

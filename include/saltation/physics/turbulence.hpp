@@ -41,7 +41,7 @@ struct OpenChannelTurbulence {
   };
   using Local = LocalOf<double>;
   template <class T>
-  LocalOf<T> local(const T& y) const;
+  [[gnu::always_inline]] inline LocalOf<T> local(const T& y) const;
 
   // z = y + d, at least 1e-3 (the zero plane is never reached by a centre)
   double height(double y) const { return std::max(y + zero_plane, 1e-3); }
@@ -49,10 +49,10 @@ struct OpenChannelTurbulence {
   double sigma_u(double y) const { return sigma_u_at(y); }
   // sigma_u = intensity_u u* e^-xi for double or Lane<W> (the lanes' lift evaluates it per lane at once).
   template <class T>
-  T sigma_u_at(const T& y) const { return intensity_u * shear * rhs_exp(-decay * xi_at(y)); }
+  [[gnu::always_inline]] T sigma_u_at(const T& y) const { return intensity_u * shear * rhs_exp(-decay * xi_at(y)); }
   // xi(y) for double or Lane<W>.
   template <class T>
-  T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) / (top + zero_plane), T(1.0)); }
+  [[gnu::always_inline]] T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) / (top + zero_plane), T(1.0)); }
   double sigma_v(double y) const;
   double dsigma_u_dy(double y) const;
   double dsigma_v_dy(double y) const;
@@ -66,7 +66,7 @@ struct OpenChannelTurbulence {
 
 // rho = -u*^2 S / (sigma_u sigma_v), S = 1 - min(xi, xi_max), so d ln|rho| / dxi = S'/S + 2 decay.
 template <class T>
-OpenChannelTurbulence::LocalOf<T> OpenChannelTurbulence::local(const T& y) const {
+inline OpenChannelTurbulence::LocalOf<T> OpenChannelTurbulence::local(const T& y) const {
   const double span = top + zero_plane;
   const T x = xi_at(y);
   const T e = rhs_exp(-decay * x), su = intensity_u * shear * e, sv = intensity_v * shear * e;
