@@ -8,6 +8,30 @@ namespace saltation {
 
 namespace {
 double standard_normal(Engine& engine) { return boost::random::normal_distribution<double>(0.0, 1.0)(engine); }
+
+// T_L = nu_t / sigma_v^2 at y for the given sigma_v.
+double lagrangian_time_for(const OpenChannelTurbulence& t, double y, double sv) {
+  const double eddy_viscosity = t.kappa * t.shear * t.height(y) * (1.0 - std::min(t.xi(y), t.xi_max));
+  return eddy_viscosity / (sv * sv);
+}
+
+// The Ornstein-Uhlenbeck coefficients frozen at y, from one evaluation of the profiles (a draw needs T_L twice).
+struct Frozen {
+  double tl, dsigma_v_dy;
+};
+Frozen frozen_at(const OpenChannelTurbulence& t, double y) {
+  const OpenChannelTurbulence::Local l = t.local(y);
+  return {lagrangian_time_for(t, y, l.sigma_v), l.dsigma_v_dy};
+}
+
+FluidSample advance_frozen(const Frozen& f, const FluidSample& s, double dt, Engine& engine) {
+  const double tl = f.tl;
+  const double a = std::exp(-dt / tl), noise = std::sqrt(-std::expm1(-2.0 * dt / tl));
+  FluidSample out;
+  out.w = a * s.w - std::expm1(-dt / tl) * tl * f.dsigma_v_dy + noise * standard_normal(engine);
+  out.c = a * s.c + noise * standard_normal(engine);
+  return out;
+}
 }  // namespace
 
 double OpenChannelTurbulence::sigma_v(double y) const { return local(y).sigma_v; }
@@ -20,11 +44,7 @@ double OpenChannelTurbulence::correlation(double y) const { return local(y).corr
 
 double OpenChannelTurbulence::dcorrelation_dy(double y) const { return local(y).dcorrelation_dy; }
 
-double OpenChannelTurbulence::lagrangian_time(double y) const {
-  const double eddy_viscosity = kappa * shear * height(y) * (1.0 - std::min(xi(y), xi_max));
-  const double sv = sigma_v(y);
-  return eddy_viscosity / (sv * sv);
-}
+double OpenChannelTurbulence::lagrangian_time(double y) const { return lagrangian_time_for(*this, y, sigma_v(y)); }
 
 double OpenChannelTurbulence::dissipation(double y) const {
   return shear * shear * shear * (1.0 - std::min(xi(y), xi_max)) / (kappa * height(y));
@@ -49,12 +69,7 @@ FluidSample stationary_sample(Engine& engine) {
 }
 
 FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double y, double dt, Engine& engine) {
-  const double tl = t.lagrangian_time(y);
-  const double a = std::exp(-dt / tl), noise = std::sqrt(-std::expm1(-2.0 * dt / tl));
-  FluidSample out;
-  out.w = a * s.w - std::expm1(-dt / tl) * tl * t.dsigma_v_dy(y) + noise * standard_normal(engine);
-  out.c = a * s.c + noise * standard_normal(engine);
-  return out;
+  return advance_frozen(frozen_at(t, y), s, dt, engine);
 }
 
 FluidSample FluidPath::at(double t) const {
@@ -68,9 +83,10 @@ FluidSample FluidPath::rate() const {
 }
 
 void FluidPath::next(const OpenChannelTurbulence& t, double y, Engine& engine) {
-  const double dt = t.sample_interval(y);
+  const Frozen f = frozen_at(t, y);
+  const double dt = std::min(t.kolmogorov_time(y), 0.5 * f.tl);  // sample_interval(y)
   from = to;
-  to = advance(t, from, y, dt, engine);
+  to = advance_frozen(f, from, dt, engine);
   t_from = t_to;
   t_to += dt;
 }
