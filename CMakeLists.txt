@@ -114,6 +114,19 @@ if(SALTATION_BUILD_BENCHMARKS)
     add_executable(${bench_name} bench/${bench_name}.cpp)
     target_link_libraries(${bench_name} PRIVATE saltation_io)
   endforeach()
+  # bench_lane_math compares the vector math libraries of Debian (libsleef-dev, libhwy-dev, libxsimd-dev) with
+  # ours; built only where they are installed, since the engine itself needs none of them.
+  find_path(SLEEF_INCLUDE_DIR sleef.h)
+  find_library(SLEEF_LIBRARY sleef)
+  find_path(HWY_INCLUDE_DIR hwy/contrib/math/math-inl.h)
+  find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+  if(SLEEF_INCLUDE_DIR AND SLEEF_LIBRARY AND HWY_INCLUDE_DIR AND XSIMD_INCLUDE_DIR)
+    add_executable(bench_lane_math bench/bench_lane_math.cpp bench/bench_lane_math_avx2.cpp bench/bench_lane_math_avx512.cpp)
+    set_source_files_properties(bench/bench_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "-march=haswell;-maes;-mpclmul")  # Highway wants AES for AVX2
+    set_source_files_properties(bench/bench_lane_math_avx512.cpp PROPERTIES COMPILE_OPTIONS "-march=skylake-avx512")
+    target_include_directories(bench_lane_math PRIVATE ${SLEEF_INCLUDE_DIR} ${HWY_INCLUDE_DIR} ${XSIMD_INCLUDE_DIR})
+    target_link_libraries(bench_lane_math PRIVATE saltation_numerics ${SLEEF_LIBRARY})
+  endif()
 endif()
 
 # cmake --install build --prefix P: P/bin/saltation and the analysis package in P/lib/saltation/python

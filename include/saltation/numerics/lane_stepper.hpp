@@ -2,7 +2,7 @@
 // Dormand-Prince 5(4) on W independent problems at once, one per lane (flight/lanes.hpp): the tableau, error
 // norm and dense output of numerics/integrator.hpp, with every lane's own time, step size and accept/reject.
 // One call of try_step() is one attempt on every lane. The PI controller raises err to its powers with
-// fast_exp(k fast_log(err)) instead of std::pow (one log and two exps per attempt, in the lanes).
+// fast_exp of a sum of multiples of fast_log(err) instead of std::pow (one log and one exp per attempt).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -89,6 +89,7 @@ class LaneDormandPrince {
  private:
   static constexpr double kErrFloor = 1e-4;
   static inline const double kLogErrFloor = fast_log(kErrFloor);
+  static constexpr double kLn09 = -0.10536051565782630123;  // ln 0.9
 
   // The max-norm error, then Hairer's PI control (beta = 0.04) lane by lane, as DormandPrince::step.
   LaneMask<W> control(const L& h) {
@@ -102,11 +103,11 @@ class LaneDormandPrince {
     }
     err = select(err < INFINITY, err, L(1e10));
     const L log_err = fast_log(err);
-    const L fac11 = fast_exp(0.17 * log_err);  // err^0.17
     const LaneMask<W> accepted = err <= 1.0;
-    const L factor = 0.9 / (fac11 * fast_exp(-0.04 * log_err_old_));
+    // 0.9 err^-0.17 err_old^0.04 after an accepted step, 0.9 err^-0.17 after a rejected one: one exp.
+    const L factor = fast_exp(kLn09 - 0.17 * log_err + select(accepted, 0.04 * log_err_old_, L(0.0)));
     const L h_accepted = h * lane_min(L(10.0), lane_max(L(0.2), factor));
-    const L h_rejected = h * lane_max(L(0.2), 0.9 / fac11);
+    const L h_rejected = h * lane_max(L(0.2), factor);
     prepare_dense(h, accepted);
     log_err_old_ = select(accepted, lane_max(log_err, L(kLogErrFloor)), log_err_old_);
     t_old_ = select(accepted, t_, t_old_);
