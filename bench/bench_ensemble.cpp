@@ -1,12 +1,12 @@
 // Ensemble benchmark (not a test): hops per second per thread, RHS evaluations per hop and the
 // parallel efficiency of run_ensemble on the default scene and its variants, at 1 and 2 threads.
 //   bench_ensemble [SCENE] [--seconds T] [--lanes-only]   (default experiments/default.toml, ~T = 1 s per run)
-// First the scalar engine next to the lanes (integrator.lanes = -1 and 0; issue 9 point 5, docs/performance.md
-// "Lane widths"): hops per CPU-second, CPU ns per right-hand-side evaluation per grain (the whole run's CPU
-// time over its evaluations), evaluations per hop, efficiency at 2 threads; then the variants table.
-// Each measurement is the best of 3 runs (the machine is shared); grains are scaled per variant
-// so that one run takes about T seconds. Targets (issue 3, point 15): >= 100,000 hops/s per core
-// without Basset at rtol 1e-6, efficiency >= 0.9 at 2 threads.
+// First the scalar engine next to the lanes (integrator.lanes = -1, 4 = AVX2 and 0 = the widest; issue 9
+// point 5, docs/performance.md "Lane widths"), each with its issue 9 target met or missed: hops per CPU-second,
+// CPU ns per right-hand-side evaluation per grain (the whole run's CPU time over its evaluations), evaluations
+// per hop, efficiency at 2 threads; then the variants table. Each measurement is the best of 3 runs (the
+// machine is shared); grains are scaled per variant so that one run takes about T seconds. The variants'
+// targets (issue 3, point 15): >= 100,000 hops/s per core without Basset at rtol 1e-6, efficiency >= 0.9.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -54,35 +54,45 @@ void size_to(Scene& scene, double seconds) {
   scene.ensemble.grains = std::max<std::uint64_t>(64, static_cast<std::uint64_t>(seconds / per_grain));
 }
 
+// The issue 9 point 5 target of a case at `lanes` (0 = the widest, 4 = AVX2), or 0 where there is none.
+double target(double avx512, double avx2, int lanes) { return lanes == 4 ? avx2 : lanes == 0 ? avx512 : 0.0; }
+
 void scalar_versus_lanes(const std::string& scene_path, double seconds) {
   struct Case {
     const char* name;
     std::vector<std::string> overrides;
+    double target_avx512, target_avx2;  // hops per CPU-second of one thread (issue 9, point 5)
   };
   const std::vector<Case> cases = {
-      {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}},
-      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4"}},
-      {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}},
-      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4"}},
-      {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}},
-      {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}},
+      {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}, 0.0, 0.0},
+      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4"}, 1e6, 6e5},
+      {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}, 0.0, 0.0},
+      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4"}, 5e5, 0.0},
+      {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}, 1.5e5, 0.0},
+      {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}, 1.5e5, 0.0},
   };
-  std::printf("scalar engine vs lanes; hops/s and ns/eval per CPU-second of one thread\n");
-  std::printf("%-38s %-34s %12s %9s %8s %7s %8s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
-              "effic.", "cpu-eff.");
+  std::printf("scalar engine vs lanes; hops/s and ns/eval per CPU-second of one thread; targets: issue 9 point 5\n");
+  std::printf("%-38s %-34s %12s %9s %8s %7s %8s %14s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
+              "effic.", "cpu-eff.", "target");
   for (const Case& c : cases) {
-    for (const int lanes : {-1, 0}) {
+    for (const int lanes : {-1, 4, 0}) {
       Scene scene = load_scene(scene_path, c.overrides);
+      if (lanes == 4 && !__builtin_cpu_supports("avx2")) continue;
       scene.integrator.lanes = lanes;
       size_to(scene, seconds);
       const Measurement one = measure(scene, 1), two = measure(scene, 2);
-      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %7.3f %8.3f\n", c.name, one.engine.c_str(), one.hops_per_cpu_second,
-                  1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
-                  two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second);
+      const double goal = target(c.target_avx512, c.target_avx2, lanes);
+      const std::string verdict = goal <= 0.0 ? "-"
+                                  : std::to_string(static_cast<long>(goal / 1000)) + "k " +
+                                        (one.hops_per_cpu_second >= goal ? "met" : "missed");
+      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %7.3f %8.3f %14s\n", c.name, one.engine.c_str(),
+                  one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
+                  two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
+                  verdict.c_str());
       std::fflush(stdout);
     }
   }
-  std::printf("\n");
+  std::printf("parallel efficiency target (point 5): effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n\n");
 }
 }  // namespace
 
