@@ -122,8 +122,11 @@ if(SALTATION_BUILD_BENCHMARKS)
   find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
   if(SLEEF_INCLUDE_DIR AND SLEEF_LIBRARY AND HWY_INCLUDE_DIR AND XSIMD_INCLUDE_DIR)
     add_executable(bench_lane_math bench/bench_lane_math.cpp bench/bench_lane_math_avx2.cpp bench/bench_lane_math_avx512.cpp)
-    set_source_files_properties(bench/bench_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "-march=haswell;-maes;-mpclmul")  # Highway wants AES for AVX2
-    set_source_files_properties(bench/bench_lane_math_avx512.cpp PROPERTIES COMPILE_OPTIONS "-march=skylake-avx512")
+    # The engine's flags (lanes_w4/w8.cpp, generic tuning) plus what Highway's static AVX2 and AVX3 targets need.
+    set(hwy_avx2_flags "-mavx2;-mfma;-mbmi;-mbmi2;-mf16c;-maes;-mpclmul")
+    set_source_files_properties(bench/bench_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "${hwy_avx2_flags}")
+    set_source_files_properties(bench/bench_lane_math_avx512.cpp PROPERTIES
+                                COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;${hwy_avx2_flags}")
     target_include_directories(bench_lane_math PRIVATE ${SLEEF_INCLUDE_DIR} ${HWY_INCLUDE_DIR} ${XSIMD_INCLUDE_DIR})
     target_link_libraries(bench_lane_math PRIVATE saltation_numerics ${SLEEF_LIBRARY})
   endif()

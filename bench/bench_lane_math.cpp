@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <hwy/highway.h>
+#include <hwy/contrib/math/math-inl.h>
 #include <sleef.h>
 
 #include "bench_lane_math.hpp"
@@ -31,8 +33,8 @@ double cpu_seconds() {
 }
 
 // CPU ns per 8 results, best of 5 runs of about `seconds` / 5 each.
-double ns_per_8(bench::Fn f, const std::vector<double>& x, double seconds) {
-  std::vector<double> y(x.size());
+double ns_per_8(bench::Fn f, const bench::Buffer& x, double seconds) {
+  bench::Buffer y(x.size());
   double best = 1e300;
   for (int run = 0; run < 5; ++run) {
     long reps = 0;
@@ -63,8 +65,8 @@ double sleef_log(double x) { return Sleef_logd1_u10purec(x); }
 double sleef_fma_exp(double x) { return Sleef_expd1_u10purecfma(x); }
 double sleef_fma_log(double x) { return Sleef_logd1_u10purecfma(x); }
 
-double worst_ulps(bench::Fn f, const std::vector<double>& x, long double (*exact)(long double)) {
-  std::vector<double> y(x.size());
+double worst_ulps(bench::Fn f, const bench::Buffer& x, long double (*exact)(long double)) {
+  bench::Buffer y(x.size());
   f(x.data(), y.data(), x.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -75,12 +77,25 @@ double worst_ulps(bench::Fn f, const std::vector<double>& x, long double (*exact
   }
   return worst;
 }
+// Highway at this translation unit's baseline (x86-64 without SSE4: its SCALAR target, no FMA), as for width 1.
+namespace hn = hwy::HWY_NAMESPACE;
+void hwy_base_exp(const double* x, double* y, std::size_t n) {
+  const hn::ScalableTag<double> d;
+  const std::size_t step = hn::Lanes(d);
+  for (std::size_t i = 0; i + step <= n; i += step) hn::StoreU(hn::Exp(d, hn::LoadU(d, x + i)), d, y + i);
+}
+void hwy_base_log(const double* x, double* y, std::size_t n) {
+  const hn::ScalableTag<double> d;
+  const std::size_t step = hn::Lanes(d);
+  for (std::size_t i = 0; i + step <= n; i += step) hn::StoreU(hn::Log(d, hn::LoadU(d, x + i)), d, y + i);
+}
+
 long double exact_exp(long double x) { return std::exp(x); }
 long double exact_log(long double x) { return std::log(x); }
 
 // The number of inputs where two kernels' results differ in any bit.
-int differing(bench::Fn a, bench::Fn b, const std::vector<double>& x) {
-  std::vector<double> ya(x.size()), yb(x.size());
+int differing(bench::Fn a, bench::Fn b, const bench::Buffer& x) {
+  bench::Buffer ya(x.size()), yb(x.size());
   a(x.data(), ya.data(), x.size());
   b(x.data(), yb.data(), x.size());
   int count = 0;
@@ -88,10 +103,10 @@ int differing(bench::Fn a, bench::Fn b, const std::vector<double>& x) {
   return count;
 }
 
-std::vector<double> inputs(double lo, double hi, bool log_uniform, bool specials) {
+bench::Buffer inputs(double lo, double hi, bool log_uniform, bool specials) {
   std::mt19937_64 gen(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::vector<double> x(kN);
+  bench::Buffer x(kN);
   for (double& v : x) v = log_uniform ? lo * std::pow(hi / lo, u(gen)) : lo + (hi - lo) * u(gen);
   if (specials) {
     const double s[] = {0.0, -0.0, 5e-324, 1e-310, 2.2250738585072014e-308, INFINITY, -INFINITY, NAN, -1.0,
@@ -117,14 +132,15 @@ int main(int argc, char** argv) {
   row("glibc 2.36", "scalar", scalar<glibc_exp>, scalar<glibc_log>);
   row("saltation lane_math", "scalar", scalar<ours_exp>, scalar<ours_log>);
   row("SLEEF 3.5 u10", "purec", scalar<sleef_exp>, scalar<sleef_log>);
+  row("Highway 1.0 contrib/math", hwy::TargetName(HWY_STATIC_TARGET), hwy_base_exp, hwy_base_log);
   for (std::size_t i = 0; i < k2.size(); ++i) {
     row(k2[i].library, "avx2", k2[i].exp, k2[i].log);
     row(k8[i].library, "avx512", k8[i].exp, k8[i].log);
   }
   std::printf("\nresults differing in any bit, of %zu inputs incl. 0, subnormal, inf, NaN, negative, overflow:\n", kN);
-  std::printf("%-26s %14s %14s\n", "library", "avx2/avx512", "avx512/scalar");
-  const bench::Fn scalar_exp[] = {scalar<ours_exp>, scalar<sleef_fma_exp>, nullptr, nullptr};
-  const bench::Fn scalar_log[] = {scalar<ours_log>, scalar<sleef_fma_log>, nullptr, nullptr};
+  std::printf("%-26s %14s %14s\n", "library", "avx2/avx512", "avx512/scalar");  // Highway's scalar: EMU128
+  const bench::Fn scalar_exp[] = {scalar<ours_exp>, scalar<sleef_fma_exp>, hwy_base_exp, nullptr};
+  const bench::Fn scalar_log[] = {scalar<ours_log>, scalar<sleef_fma_log>, hwy_base_log, nullptr};
   for (std::size_t i = 0; i < k2.size(); ++i) {
     const int cross = differing(k2[i].exp, k8[i].exp, xe_wide) + differing(k2[i].log, k8[i].log, xl_wide);
     char to_scalar[32] = "(no scalar)";

@@ -1,4 +1,4 @@
-// bench_lane_math's kernels for AVX-512F, 8 lanes (CMakeLists.txt: -march=skylake-avx512).
+// bench_lane_math's kernels for AVX-512F, 8 lanes (CMakeLists.txt: the flags of src/flight/lanes_w8.cpp).
 #define SALTATION_KERNEL_WIDTH 8
 #define SALTATION_KERNEL_NS kernels_avx512
 #include "lane_math_kernels.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 // The vector exp and log of bench_lane_math, one copy per instruction set: this header is compiled by
-// bench_lane_math_avx2.cpp and bench_lane_math_avx512.cpp (CMakeLists.txt gives each its -march), with
+// bench_lane_math_avx2.cpp and bench_lane_math_avx512.cpp (CMakeLists.txt gives each its instruction set), with
 // SALTATION_KERNEL_WIDTH the lane width (4 or 8) and SALTATION_KERNEL_NS the namespace of its table.
 #include <cstddef>
 #include <cstring>
@@ -20,22 +20,19 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 template <class F>
 inline void apply(const F& f, const double* x, double* y, std::size_t n) {
-  for (std::size_t i = 0; i + W <= n; i += W) f(x + i, y + i);
+  // The buffers are 64-byte aligned (bench_lane_math.cpp): said here, so that GCC loads whole vectors.
+  const auto* xa = static_cast<const double*>(__builtin_assume_aligned(x, 64));
+  auto* ya = static_cast<double*>(__builtin_assume_aligned(y, 64));
+  for (std::size_t i = 0; i + W <= n; i += W) f(xa + i, ya + i);
 }
 inline void ours_exp(const double* x, double* y, std::size_t n) {
-  apply([](const double* a, double* b) {
-    saltation::Lane<W> v;
-    std::memcpy(v.v, a, sizeof v.v);
-    const saltation::Lane<W> r = saltation::fast_exp(v);
-    std::memcpy(b, r.v, sizeof r.v);
+  apply([](const double* a, double* b) {  // the buffers as lanes, as the engine holds its state
+    *reinterpret_cast<saltation::Lane<W>*>(b) = saltation::fast_exp(*reinterpret_cast<const saltation::Lane<W>*>(a));
   }, x, y, n);
 }
 inline void ours_log(const double* x, double* y, std::size_t n) {
-  apply([](const double* a, double* b) {
-    saltation::Lane<W> v;
-    std::memcpy(v.v, a, sizeof v.v);
-    const saltation::Lane<W> r = saltation::fast_log(v);
-    std::memcpy(b, r.v, sizeof r.v);
+  apply([](const double* a, double* b) {  // the buffers as lanes, as the engine holds its state
+    *reinterpret_cast<saltation::Lane<W>*>(b) = saltation::fast_log(*reinterpret_cast<const saltation::Lane<W>*>(a));
   }, x, y, n);
 }
 #if SALTATION_KERNEL_WIDTH == 8

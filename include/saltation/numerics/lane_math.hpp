@@ -21,8 +21,9 @@ constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding and subtrac
 }
 // x = m 2^e with m in [0.5, 1) for a positive normal x; e returned as a double.
 [[gnu::always_inline]] inline double split(double x, double& e) {
-  const std::int64_t b = bits_of(x);
-  e = from_bits(((b >> 52) & 0x7ff) | bits_of(4503599627370496.0)) - 4503599627370496.0 - 1022.0;
+  const std::int64_t b = bits_of(x);  // a logical shift: AVX2 has no 64-bit arithmetic one (it would go scalar)
+  e = from_bits(static_cast<std::int64_t>((static_cast<std::uint64_t>(b) >> 52) & 0x7ff) |
+                bits_of(4503599627370496.0)) - 4503599627370496.0 - 1022.0;
   return from_bits((b & INT64_C(0x800fffffffffffff)) | INT64_C(0x3fe0000000000000));
 }
 [[gnu::always_inline]] inline double round_to_integer(double x) { return (x + kRound) - kRound; }
