@@ -37,15 +37,17 @@ TEST_CASE("fast_exp is within 2 ulp of std::exp over the range the flight uses",
   CHECK(max_ulps(fast, exact, -700.0, 700.0, false) <= 2.0);  // the controller's err^0.17, any err
   CHECK(fast_exp(0.0) == 1.0);
   CHECK(fast_exp(-1e300) == Approx(std::exp(-708.0)));  // saturates, finite
+  CHECK(fast_exp(-std::numeric_limits<double>::infinity()) == fast_exp(-708.0));
+  CHECK(fast_exp(std::numeric_limits<double>::infinity()) == fast_exp(709.0));  // the controller's err = 0
   CHECK(std::isnan(fast_exp(std::numeric_limits<double>::quiet_NaN())));
 }
 
-TEST_CASE("fast_log is within 2 ulp of std::log, with its special values", "[numerics][lanes]") {
+TEST_CASE("fast_log is within 1 ulp of std::log, with its special values", "[numerics][lanes]") {
   const auto fast = [](double x) { return fast_log(x); };
   const auto exact = [](double x) { return std::log(x); };
-  CHECK(max_ulps(fast, exact, 1e-300, 1e300, true) <= 2.0);
-  CHECK(max_ulps(fast, exact, 0.5, 2.0, false) <= 2.0);       // near 1, where log is small
-  CHECK(max_ulps(fast, exact, 1e-320, 1e-308, true) <= 2.0);  // subnormals
+  CHECK(max_ulps(fast, exact, 1e-300, 1e300, true) <= 1.0);
+  CHECK(max_ulps(fast, exact, 0.5, 2.0, false) <= 1.0);       // near 1, where log is small
+  CHECK(max_ulps(fast, exact, 1e-320, 1e-308, true) <= 1.0);  // subnormals
   CHECK(fast_log(1.0) == 0.0);
   CHECK(fast_log(0.0) == -std::numeric_limits<double>::infinity());
   CHECK(std::isnan(fast_log(-1.0)));

@@ -2,7 +2,8 @@
 // Branch-free exp and log (the Cephes rational approximations, about 1 ulp; tests/numerics/test_lane_math.cpp
 // bounds the error against std::exp and std::log) for double and Lane<W>. One definition serves every width,
 // so a lane's result has the same bits as the scalar call; the flight's right-hand side uses them in its lanes
-// (rhs_log and rhs_exp below; docs/performance.md).
+// (rhs_log and rhs_exp below). Kept over SLEEF, Highway and xsimd, whose vector code differs in rounding from
+// their scalar code (bench/bench_lane_math.cpp; docs/performance.md, "Lane math").
 #include <cmath>
 #include <cstdint>
 #include <limits>
