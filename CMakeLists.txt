@@ -114,6 +114,22 @@ if(SALTATION_BUILD_BENCHMARKS)
     add_executable(${bench_name} bench/${bench_name}.cpp)
     target_link_libraries(${bench_name} PRIVATE saltation_io)
   endforeach()
+  # bench_lane_math compares the vector math libraries of Debian (libsleef-dev, libhwy-dev, libxsimd-dev) with
+  # ours; built only where they are installed, since the engine itself needs none of them.
+  find_path(SLEEF_INCLUDE_DIR sleef.h)
+  find_library(SLEEF_LIBRARY sleef)
+  find_path(HWY_INCLUDE_DIR hwy/contrib/math/math-inl.h)
+  find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+  if(SLEEF_INCLUDE_DIR AND SLEEF_LIBRARY AND HWY_INCLUDE_DIR AND XSIMD_INCLUDE_DIR)
+    add_executable(bench_lane_math bench/bench_lane_math.cpp bench/bench_lane_math_avx2.cpp bench/bench_lane_math_avx512.cpp)
+    # The engine's flags (lanes_w4/w8.cpp, generic tuning) plus what Highway's static AVX2 and AVX3 targets need.
+    set(hwy_avx2_flags "-mavx2;-mfma;-mbmi;-mbmi2;-mf16c;-maes;-mpclmul")
+    set_source_files_properties(bench/bench_lane_math_avx2.cpp PROPERTIES COMPILE_OPTIONS "${hwy_avx2_flags}")
+    set_source_files_properties(bench/bench_lane_math_avx512.cpp PROPERTIES
+                                COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx512vl;-mavx512bw;${hwy_avx2_flags}")
+    target_include_directories(bench_lane_math PRIVATE ${SLEEF_INCLUDE_DIR} ${HWY_INCLUDE_DIR} ${XSIMD_INCLUDE_DIR})
+    target_link_libraries(bench_lane_math PRIVATE saltation_numerics ${SLEEF_LIBRARY})
+  endif()
 endif()
 
 # cmake --install build --prefix P: P/bin/saltation and the analysis package in P/lib/saltation/python
