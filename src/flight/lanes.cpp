@@ -5,7 +5,6 @@ namespace saltation::flight {
 std::string lane_support(const FlightSetup& m) {
   const Scene& s = m.scene;
   if (s.integrator.stepper != StepperKind::DormandPrince) return std::string("stepper ") + to_string(s.integrator.stepper) + " not vectorised";
-  if (m.selection.basset) return "basset not vectorised";
   if (m.stochastic) return "stochastic grain collisions not vectorised";
   if (m.bed_contact) return "landing-position not vectorised";
   return "";

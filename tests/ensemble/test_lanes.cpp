@@ -87,6 +87,54 @@ TEST_CASE("with turbulence, the lanes agree with the scalar engine within the st
   }
 }
 
+TEST_CASE("with Basset, lane widths 1, 2, 4 and 8 give bit-identical ensembles", "[ensemble][lanes][basset]") {
+  // Both kernels, with and without turbulence (whose fluid-clock restarts keep the history going).
+  for (const char* kernel : {"mei-adrian", "creeping"}) {
+    for (const char* turbulence : {"none", "nezu-nakagawa"}) {
+      INFO(kernel << ", " << turbulence);
+      const Scene scene = mean_flow_scene({"forces.basset=on", std::string("forces.basset_kernel=") + kernel,
+                                           std::string("flow.turbulence=") + turbulence, "ensemble.grains=16"});
+      const EnsembleResult one = run_with(scene, 1, 1);
+      CHECK(one.engine == "lanes: 1 (scalar)");
+      CHECK(one.outcomes[static_cast<int>(Outcome::Rebound)] > 0);
+      for (int width : {2, 4, 8})
+        if (width <= flight::widest_lanes()) require_identical(one, run_with(scene, width, 1));
+      require_identical(one, run_with(scene, 0, 2));  // and for threads
+    }
+  }
+}
+
+TEST_CASE("with Basset, the lanes agree with the scalar engine within the Monte Carlo standard error",
+          "[ensemble][lanes][basset]") {
+  for (const char* kernel : {"mei-adrian", "creeping"}) {
+    INFO(kernel);
+    const Scene scene = mean_flow_scene({"forces.basset=on", std::string("forces.basset_kernel=") + kernel,
+                                         "ensemble.grains=300"});
+    const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
+    // The same history and modes; the lanes' exp (fast_exp) and controller differ from glibc's in the last bits.
+    for (int q = 0; q < kQuantityCount; ++q) {
+      const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
+      INFO(to_string(l.quantity));
+      CHECK(std::abs(l.moments.mean - s.moments.mean) < 0.1 * s.stderr_of_mean);
+      CHECK(l.moments.n == Approx(s.moments.n).epsilon(0.01));
+    }
+    CHECK(static_cast<double>(lanes.rhs_evaluations) ==
+          Approx(static_cast<double>(scalar.rhs_evaluations)).epsilon(0.05));
+  }
+}
+
+TEST_CASE("with Basset and turbulence, the lanes agree with the scalar engine within the standard error",
+          "[ensemble][lanes][basset]") {
+  const Scene scene = mean_flow_scene({"forces.basset=on", "flow.turbulence=nezu-nakagawa", "ensemble.grains=100"});
+  const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
+  // As without Basset: last-bit differences grow over a chaotic hop sequence, hence the standard-error bound.
+  for (int q = 0; q < kQuantityCount; ++q) {
+    const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
+    INFO(to_string(l.quantity));
+    CHECK(std::abs(l.moments.mean - s.moments.mean) < 2.0 * s.stderr_of_mean);
+  }
+}
+
 TEST_CASE("the lanes' results are bit-identical for 1, 2 and 3 threads", "[ensemble][lanes]") {
   const Scene scene = mean_flow_scene();
   const EnsembleResult a = run_with(scene, 0, 1);
@@ -141,7 +189,9 @@ TEST_CASE("lanes refill as grains end after very different hop counts, and every
 
 TEST_CASE("scenes the lanes do not cover run on the scalar engine and say why", "[ensemble][lanes]") {
   CHECK(flight_engine(mean_flow_scene()).rfind("lanes: ", 0) == 0);
-  CHECK(flight_engine(mean_flow_scene({"forces.basset=on"})) == "scalar (basset not vectorised)");
+  CHECK(flight_engine(mean_flow_scene({"forces.basset=on"})).rfind("lanes: ", 0) == 0);
+  CHECK(flight_engine(mean_flow_scene({"forces.basset=on", "bed.collision_angle_pdf=landing-position"})) ==
+        "scalar (landing-position not vectorised)");
   CHECK(flight_engine(mean_flow_scene({"flow.turbulence=nezu-nakagawa"})).rfind("lanes: ", 0) == 0);
   const std::string few = flight_engine(mean_flow_scene({"ensemble.grains=3"}));
   CHECK(few.rfind(flight::widest_lanes() > 1 ? "scalar (fewer than 2 x " : "lanes: 1", 0) == 0);

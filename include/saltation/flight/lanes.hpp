@@ -3,12 +3,13 @@
 // time, step size, state and accept/reject (numerics/lane_stepper.hpp). The right-hand side is the scalar
 // engine's System evaluated on Lane<W>; the events of loop.hpp run per lane, in scalar code, on the lane's dense
 // output. A lane whose flight ends is refilled at once from the LaneFeeder (the ensemble's grain walks).
-// Covered: memoryless terms in a mean or turbulent flow (each lane on its grain's fluid path, the fluid clock
-// per lane), impacts on the contact plane, no stochastic collisions; other scenes fly on the scalar engine
-// (lane_support() says why).
+// Covered: memoryless terms and the Basset history (its lane variant, each lane its own history) in a mean or
+// turbulent flow (each lane on its grain's fluid path, the fluid clock per lane), impacts on the contact plane,
+// no stochastic collisions; other scenes fly on the scalar engine (lane_support() says why).
 #include <array>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "saltation/flight/compose.hpp"
 #include "saltation/flight/loop.hpp"
@@ -78,6 +79,7 @@ class LaneFlights {
           continue;
         }
         lanes_[j].tries = 0;
+        advance_history(j);
         if (const auto status = events(j))
           active -= end_flight(feeder, j, *status);
         else
@@ -99,9 +101,44 @@ class LaneFlights {
 
   // The scalar right-hand side of lane j (its restarts), on its own fluid path.
   void rhs(int j, const typename Sys::State& x, typename Sys::State& dx, double t) {
-    Sys one = sys_;
-    if constexpr (kTurbulent) one.flow.path = &paths_[j];
-    one(x, dx, t);
+    if constexpr (Sys::has_history) {
+      lane_rhs(j, x, dx, t);
+    } else {
+      Sys one = sys_;
+      if constexpr (kTurbulent) one.flow.path = &paths_[j];
+      one(x, dx, t);
+    }
+  }
+  // Lane j's right-hand side from one evaluation of all lanes at (x, t): lane histories have no scalar form.
+  // The other lanes' results (x against their own histories) are discarded.
+  void lane_rhs(int j, const typename Sys::State& x, typename Sys::State& dx, double t) {
+    typename St::State xs, ds;
+    for (std::size_t i = 0; i < Sys::N; ++i) xs[i] = x[i];
+    sys_(xs, ds, Lane<W>(t));
+    for (std::size_t i = 0; i < Sys::N; ++i) dx[i] = ds[i][j];
+  }
+
+  // Lane j's history (terms with history: their lane variants) restarted at the takeoff x, and advanced after
+  // its accepted step, as SaltationModel's loop does; scalar evaluations of lane j on its own fluid path.
+  void reset_history(int j, const typename Sys::State& x) {
+    if constexpr (Sys::has_history) {
+      on_lane_path(j, [&] { sys_.reset_lane_history(j, x, 0.0); });
+      typename Sys::State dx;
+      lane_rhs(j, x, dx, 0.0);
+      on_lane_path(j, [&] { sys_.start_lane_history(j, x, dx, 0.0); });
+    }
+  }
+  void advance_history(int j) {
+    if constexpr (Sys::has_history) {
+      const LaneView<St> view{st_, j};
+      on_lane_path(j, [&] { sys_.after_step(view, view.previous_time(), view.current_time(), j); });
+    }
+  }
+  template <class F>
+  void on_lane_path(int j, F&& f) {
+    if constexpr (kTurbulent) sys_.flow.path = &paths_[j];
+    f();
+    if constexpr (kTurbulent) sys_.flow.path = paths_.data();
   }
 
   // FluidClock<TurbulentFlow>::after_step for lane j: at a sample time draw the next sample and restart.
@@ -179,6 +216,7 @@ class LaneFlights {
       TurbulentFlow flow = sys_.flow;
       start_hop(flow, paths_[j], *job.engine);
     }
+    reset_history(j, x);
     restart(j, x, 0.0, 0.05);
     if constexpr (kTurbulent) st_.limit_next_step(j, paths_[j].t_to - 0.0);
     return 1;
@@ -191,9 +229,29 @@ class LaneFlights {
   std::array<FluidPath, W> paths_{};  // each lane's copy of its grain's fluid path during a hop
 };
 
-// Whether a system can fly in lanes: memoryless terms.
+// The lanes' variant of a term: the term itself, or for a term with history one whose per-grain fields are lanes.
+template <class T, int W>
+struct LaneTerm {
+  using type = T;
+};
+template <int W>
+struct LaneTerm<BassetHistory, W> {
+  using type = BassetLanes<W>;
+};
+template <class Sys, int W>
+struct LaneSystem;
+template <class FlowT, class... Terms, int W>
+struct LaneSystem<System<FlowT, Terms...>, W> {
+  using type = System<FlowT, typename LaneTerm<Terms, W>::type...>;
+};
+
+// Whether a system can fly in lanes: every term with history has a lane variant.
+template <class T>
+inline constexpr bool has_lane_variant_v = !T::has_history || !std::is_same_v<typename LaneTerm<T, 1>::type, T>;
 template <class Sys>
-inline constexpr bool lanes_fit_v = !Sys::has_history;
+inline constexpr bool lanes_fit_v = false;
+template <class FlowT, class... Terms>
+inline constexpr bool lanes_fit_v<System<FlowT, Terms...>> = (true && ... && has_lane_variant_v<Terms>);
 
 template <int W, class Sys>
 struct LaneRunnerOf final : LaneRunner {
@@ -211,15 +269,17 @@ struct LaneRunners {
   using Base = LaneRunner;
   template <class Sys>
   static std::unique_ptr<LaneRunner> make(const Sys& sys) {
-    if constexpr (lanes_fit_v<Sys>)
-      return std::make_unique<LaneRunnerOf<W, Sys>>(sys);
+    if constexpr (lanes_fit_v<Sys>) {
+      using Lanes = typename LaneSystem<Sys, W>::type;
+      return std::make_unique<LaneRunnerOf<W, Lanes>>(Lanes(sys));
+    }
     else
       return nullptr;
   }
 };
 
 // Why a scene cannot fly in lanes ("" when it can): the scene-level conditions; the terms are checked by the
-// runner (nullptr for Basset).
+// runner (nullptr for a term with history and no lane variant).
 std::string lane_support(const FlightSetup& m);
 
 // The widest width this CPU runs (8 with AVX-512F/DQ, 4 with AVX2 and FMA, 2 with SSE2), and its name.

@@ -26,6 +26,9 @@ struct System {
   std::tuple<Terms...> terms;
 
   System(const FlightSetup& m, const FlowT& f) : flow(f), inv_mass(m.params.inv_mass), terms(Terms(m.params)...) {}
+  // The same flow with terms built from o's (the lanes' variants of history terms, flight/lanes.hpp).
+  template <class... Others>
+  explicit System(const System<FlowT, Others...>& o) : flow(o.flow), inv_mass(o.inv_mass), terms(o.terms) {}
 
   // The sum starts at zero and adds the terms in RhsSlots order; then dv/dt = sum / (s + C_m + ...).
   // The time t places the fluctuation seen on the fluid path (turbulent flows only). V is double, or
@@ -55,8 +58,9 @@ struct System {
 
   // After each accepted step [t0, t1] (flight/loop.hpp): histories kept outside the state advance along the
   // step's dense output of the relative velocity (with the fluctuation seen, for turbulent flows).
-  template <class Stepper>
-  void after_step(const Stepper& st, double t0, double t1) {
+  // With `lane` (a lane variant's lane j): that lane's history, st its dense output (flight/lanes.hpp).
+  template <class Stepper, class... Lane>
+  void after_step(const Stepper& st, double t0, double t1, Lane... lane) {
     if constexpr (has_history) {
       const auto relative_velocity = [&](double t) {
         State s{};
@@ -64,8 +68,19 @@ struct System {
         const Point<FlowT> p = point(s, t);
         return std::array<double, 2>{p.urx, p.ury};
       };
-      std::apply([&](auto&... term) { (term.after_step(relative_velocity, t0, t1), ...); }, terms);
+      each_history_term([&](auto& term) { term.after_step(lane..., relative_velocity, t0, t1); });
     }
+  }
+
+  // Lane j's histories (lane variants, flight/lanes.hpp) restarted at time t on state s, then told the
+  // right-hand side d there: reset_history's two halves.
+  void reset_lane_history(int j, const State& s, double t) {
+    const Point<FlowT> p = point(s, t);
+    each_history_term([&](auto& term) { term.reset(j, p); });
+  }
+  void start_lane_history(int j, const State& s, const State& d, double t) {
+    const Point<FlowT> p = point(s, t);
+    each_history_term([&](auto& term) { term.started(j, p, d.data()); });
   }
 
   static std::vector<std::string> names() { return {Terms::name...}; }
@@ -88,6 +103,14 @@ struct System {
   template <class V, std::size_t... I>
   [[gnu::always_inline]] void add_terms(const Point<FlowT, V>& p, V& ax, V& ay, std::index_sequence<I...>) const {
     (std::get<I>(terms).add(p, ax, ay), ...);
+  }
+  template <class F>
+  void each_history_term(F&& f) {
+    std::apply([&](auto&... term) { (each_if_history(f, term), ...); }, terms);
+  }
+  template <class F, class T>
+  static void each_if_history(F& f, T& term) {
+    if constexpr (T::has_history) f(term);
   }
   template <class V, std::size_t... I>
   [[gnu::always_inline]] void history_derivatives(const Point<FlowT, V>& p, V* d, std::index_sequence<I...>) const {

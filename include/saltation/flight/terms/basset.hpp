@@ -4,8 +4,119 @@
 #include <cstddef>
 
 #include "saltation/flight/terms/term.hpp"
+#include "saltation/numerics/lane_math.hpp"
 
 namespace saltation::flight {
+
+// The formulas of the history, written once for one grain (BassetHistory: double fields) and for W grains in
+// lanes (BassetLanes<W>: Lane<W> fields, the same bits in every lane of every width); j picks the lane.
+namespace basset_detail {
+inline double& lane_at(double& x, int) { return x; }
+template <int W>
+double& lane_at(Lane<W>& x, int j) { return x[j]; }
+inline ModeHistory& lane_at(ModeHistory& z, int) { return z; }
+template <std::size_t W>
+ModeHistory& lane_at(std::array<ModeHistory, W>& z, int j) { return z[j]; }
+inline void set_lane(bool& q, int, bool value) { q = value; }
+template <int W>
+void set_lane(LaneMask<W>& q, int j, bool value) { q.m[j] = value ? -1 : 0; }
+
+// phi, b1, b2 = int_0^tau e^{-lambda s} ((tau - s)/tau)^n ds, n = 0, 1, 2, over 1/lambda: with g = 1 - e,
+// y = 1/x: g, 1 - y g, 1 - 2y + 2y^2 g; their series in x below 0.01.
+template <class V>
+struct StageMoments {
+  V phi, b1, b2;
+};
+template <class V>
+[[gnu::always_inline]] inline StageMoments<V> series_moments(const V& x) {
+  return {x * (1.0 - x * (1.0 / 2 - x * (1.0 / 6 - x / 24))), x * (0.5 - x * (1.0 / 6 - x * (1.0 / 24 - x / 120))),
+          x * (1.0 / 3 - x * (1.0 / 12 - x * (1.0 / 60 - x / 360)))};
+}
+template <class V>
+[[gnu::always_inline]] inline StageMoments<V> closed_moments(const V& e, const V& y) {
+  const V g = 1.0 - e;
+  return {g, 1.0 - y * g, 1.0 - 2.0 * y * (1.0 - y * g)};
+}
+[[gnu::always_inline]] inline StageMoments<double> stage_moments(double x, double e, double y) {
+  return x < 1e-2 ? series_moments(x) : closed_moments(e, y);
+}
+template <int W>
+[[gnu::always_inline]] inline StageMoments<Lane<W>> stage_moments(const Lane<W>& x, const Lane<W>& e, const Lane<W>& y) {
+  const StageMoments<Lane<W>> s = series_moments(x), c = closed_moments(e, y);
+  const LaneMask<W> small = x < 1e-2;
+  return {select(small, s.phi, c.phi), select(small, s.b1, c.b1), select(small, s.b2, c.b2)};
+}
+
+// dv/dt with the history (BassetHistory's formula) for the grains of h at the stage p.
+template <class H, class P, class V>
+[[gnu::always_inline]] inline void basset_derivatives(const H& h, const P& p, V* d) {
+  constexpr std::size_t modes = BassetKernel::modes;
+  const BassetKernel& kernel = h.kernel;
+  const V tau = p.t - h.t_start, inv_tau = select(tau > 0.0, 1.0 / tau, V(0.0));
+  V sx = 0.0, sy = 0.0, sa = 0.0, sd = 0.0, sb = 0.0;  // separate sums: independent chains
+  V e = rhs_exp(-kernel.rate[modes - 1] * tau);  // exp(-lambda_k tau); rates halve: squared mode to mode
+  for (std::size_t k = modes; k-- > 0;) {  // slowest first
+    if (k + 1 < modes) e *= e;
+    const StageMoments<V> m = stage_moments(V(kernel.rate[k] * tau), e, V(kernel.inv_rate[k] * inv_tau));
+    sx += e * h.wz.x[k];
+    sy += e * h.wz.y[k];
+    const V bq = select(h.quadratic, m.b2, m.b1);  // b1 in the first step after a reset (sd stays 0)
+    sa += h.w_r[k] * (m.phi - bq);
+    sd += h.w_r[k] * (m.b1 - bq);  // times tau below
+    sb += h.w_r[k] * bq;
+  }
+  sd *= tau;
+  const V hx = sx + sa * h.asx + sd * h.adx + kernel.constant * (p.urx - h.ur0x);
+  const V hy = sy + sa * h.asy + sd * h.ady + kernel.constant * (p.ury - h.ur0y);
+  // The quasi-static fast modes add kappa fast du_f/dt (particle path); their -dv/dt part is in `mass`.
+  const V m = h.mass + h.kappa * sb, f = sb + kernel.fast;
+  d[2] = (h.mass * d[2] + h.kappa * (hx + f * p.dufx)) / m;
+  d[3] = (h.mass * d[3] + h.kappa * (hy + f * p.dufy)) / m;
+}
+
+// Grain j's history started afresh at the scalar point p (takeoff, grain collision): modes zero, reference = u_r.
+template <class H, class P>
+void basset_reset(H& h, int j, const P& p) {
+  lane_at(h.ur0x, j) = p.urx;
+  lane_at(h.ur0y, j) = p.ury;
+  lane_at(h.z, j) = ModeHistory{};
+  for (std::size_t k = 0; k < BassetKernel::modes; ++k) lane_at(h.wz.x[k], j) = lane_at(h.wz.y[k], j) = 0.0;
+  lane_at(h.t_start, j) = p.t;
+  lane_at(h.adx, j) = lane_at(h.ady, j) = 0.0;
+  set_lane(h.quadratic, j, false);
+  lane_at(h.ur_end_x, j) = p.urx;
+  lane_at(h.ur_end_y, j) = p.ury;
+}
+template <class H, class P>
+void basset_started(H& h, int j, const P& p, const double* d) {
+  lane_at(h.asx, j) = p.dufx - d[2];
+  lane_at(h.asy, j) = p.dufy - d[3];
+}
+// Grain j's modes advanced exactly over its accepted step [t0, t1] along the step's dense output.
+template <class H, class UrAt>
+void basset_after_step(H& h, int j, const UrAt& relative_velocity, double t0, double t1) {
+  std::array<double, 5> urx{lane_at(h.ur_end_x, j)}, ury{lane_at(h.ur_end_y, j)};
+  for (std::size_t i = 1; i < urx.size(); ++i) {
+    const auto ur = relative_velocity(t0 + (t1 - t0) * history_nodes[i]);
+    urx[i] = ur[0];
+    ury[i] = ur[1];
+  }
+  ModeHistory& z = lane_at(h.z, j);
+  const auto a = advance_modes(h.kernel, t1 - t0, urx, ury, z);
+  for (std::size_t k = 0; k < BassetKernel::modes; ++k) {
+    lane_at(h.wz.x[k], j) = h.kernel.weight[k] * z.x[k];
+    lane_at(h.wz.y[k], j) = h.kernel.weight[k] * z.y[k];
+  }
+  lane_at(h.asx, j) = a[0];
+  lane_at(h.asy, j) = a[1];
+  lane_at(h.adx, j) = a[2];
+  lane_at(h.ady, j) = a[3];
+  set_lane(h.quadratic, j, true);
+  lane_at(h.t_start, j) = t1;
+  lane_at(h.ur_end_x, j) = urx.back();
+  lane_at(h.ur_end_y, j) = ury.back();
+}
+}  // namespace basset_detail
 
 // The Basset history force as an exponential sum whose modes are advanced exactly between steps, outside
 // the integrator's state (docs/flight.md, "Basset history force"). Within a step [t_s, t_s + h] a stage at
@@ -46,85 +157,67 @@ struct BassetHistory {
   // (linear: b1 for b2, no a'_s), phi, b1, b2 the moments of e^{-lambda s} below, s the lag.
   template <class P>
   [[gnu::always_inline]] void derivatives(const P& p, double* d) const {
-    const double tau = p.t - t_start, inv_tau = tau > 0.0 ? 1.0 / tau : 0.0;
-    double sx = 0.0, sy = 0.0, sa = 0.0, sd = 0.0, sb = 0.0;  // separate sums: independent chains
-    double e = std::exp(-kernel.rate[modes - 1] * tau);  // exp(-lambda_k tau); rates halve: squared mode to mode
-    for (std::size_t k = modes; k-- > 0;) {  // slowest first
-      if (k + 1 < modes) e *= e;
-      const double x = kernel.rate[k] * tau;
-      // phi, b1, b2 = int_0^tau e^{-lambda s} ((tau - s)/tau)^n ds, n = 0, 1, 2, over 1/lambda: with g = 1 - e,
-      // y = 1/x: g, 1 - y g, 1 - 2y + 2y^2 g; their series in x below 0.01.
-      double phi, b1, b2;
-      if (x < 1e-2) {
-        phi = x * (1.0 - x * (1.0 / 2 - x * (1.0 / 6 - x / 24)));
-        b1 = x * (0.5 - x * (1.0 / 6 - x * (1.0 / 24 - x / 120)));
-        b2 = x * (1.0 / 3 - x * (1.0 / 12 - x * (1.0 / 60 - x / 360)));
-      } else {
-        const double g = 1.0 - e, y = kernel.inv_rate[k] * inv_tau;
-        phi = g;
-        b1 = 1.0 - y * g;
-        b2 = 1.0 - 2.0 * y * (1.0 - y * g);
-      }
-      sx += e * wz.x[k];
-      sy += e * wz.y[k];
-      if (quadratic) {
-        sa += w_r[k] * (phi - b2);
-        sd += w_r[k] * (b1 - b2);  // times tau below
-        sb += w_r[k] * b2;
-      } else {
-        sa += w_r[k] * (phi - b1);
-        sb += w_r[k] * b1;
-      }
-    }
-    sd *= tau;
-    const double hx = sx + sa * asx + sd * adx + kernel.constant * (p.urx - ur0x);
-    const double hy = sy + sa * asy + sd * ady + kernel.constant * (p.ury - ur0y);
-    // The quasi-static fast modes add kappa fast du_f/dt (particle path); their -dv/dt part is in `mass`.
-    const double m = mass + kappa * sb, f = sb + kernel.fast;
-    d[2] = (mass * d[2] + kappa * (hx + f * p.dufx)) / m;
-    d[3] = (mass * d[3] + kappa * (hy + f * p.dufy)) / m;
+    basset_detail::basset_derivatives(*this, p, d);
   }
-
   // Starts the history afresh at time t (takeoff, grain collision): modes zero, reference = current u_r.
   template <class P>
   void reset(const P& p, double*) {
-    ur0x = p.urx;
-    ur0y = p.ury;
-    z = wz = ModeHistory{};
-    t_start = p.t;
-    adx = ady = 0.0;
-    quadratic = false;
-    ur_end_x = ur0x;
-    ur_end_y = ur0y;
+    basset_detail::basset_reset(*this, 0, p);
   }
   // du_r/dt at the restart, from the right-hand side d there.
   template <class P>
   void started(const P& p, const double* d) {
-    asx = p.dufx - d[2];
-    asy = p.dufy - d[3];
+    basset_detail::basset_started(*this, 0, p, d);
   }
   // After an accepted step [t0, t1]: the modes advanced exactly along the step's dense output.
   template <class UrAt>
   void after_step(const UrAt& relative_velocity, double t0, double t1) {
-    std::array<double, 5> urx{ur_end_x}, ury{ur_end_y};
-    for (std::size_t j = 1; j < urx.size(); ++j) {
-      const auto ur = relative_velocity(t0 + (t1 - t0) * history_nodes[j]);
-      urx[j] = ur[0];
-      ury[j] = ur[1];
-    }
-    const auto a = advance_modes(kernel, t1 - t0, urx, ury, z);
-    for (std::size_t k = 0; k < modes; ++k) {
-      wz.x[k] = kernel.weight[k] * z.x[k];
-      wz.y[k] = kernel.weight[k] * z.y[k];
-    }
-    asx = a[0];
-    asy = a[1];
-    adx = a[2];
-    ady = a[3];
-    quadratic = true;
-    t_start = t1;
-    ur_end_x = urx.back();
-    ur_end_y = ury.back();
+    basset_detail::basset_after_step(*this, 0, relative_velocity, t0, t1);
+  }
+};
+
+// BassetHistory for W grains in lanes (flight/lanes.hpp): the per-grain fields are lanes, so that derivatives()
+// is vector code, and lane j is reset, started and advanced after its own accepted steps.
+template <int W>
+struct BassetLanes {
+  using L = Lane<W>;
+  static constexpr const char* name = BassetHistory::name;
+  static constexpr std::size_t modes = BassetKernel::modes;
+  static constexpr std::size_t extra_states = 0;
+  static constexpr bool has_history = true;
+  static constexpr bool needs_fluid_acceleration = true;
+
+  double kappa, mass;
+  BassetKernel kernel;
+  std::array<double, modes> w_r;
+  L t_start = 0.0;
+  struct {
+    std::array<L, modes> x{}, y{};
+  } wz;  // w_k z_k of every lane
+  std::array<ModeHistory, W> z{};
+  L asx = 0.0, asy = 0.0, adx = 0.0, ady = 0.0;
+  LaneMask<W> quadratic{};
+  L ur0x = 0.0, ur0y = 0.0, ur_end_x = 0.0, ur_end_y = 0.0;
+  explicit BassetLanes(const BassetHistory& h) : kappa(h.kappa), mass(h.mass), kernel(h.kernel), w_r(h.w_r) {}
+
+  template <class P, class T>
+  [[gnu::always_inline]] void add(const P&, T&, T&) const {}
+  template <class P>
+  [[gnu::always_inline]] void derivatives(const P& p, L* d) const {
+    basset_detail::basset_derivatives(*this, p, d);
+  }
+  // Lane j, at its scalar point p: as BassetHistory's reset, started and after_step.
+  template <class P>
+  void reset(int j, const P& p) {
+    basset_detail::basset_reset(*this, j, p);
+  }
+  template <class P>
+  void started(int j, const P& p, const double* d) {
+    basset_detail::basset_started(*this, j, p, d);
+  }
+  template <class UrAt>
+  void after_step(int j, const UrAt& relative_velocity, double t0, double t1) {
+    basset_detail::basset_after_step(*this, j, relative_velocity, t0, t1);
   }
 };
 
