@@ -2,6 +2,7 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "saltation/flight/terms/term.hpp"
 #include "saltation/numerics/lane_math.hpp"
@@ -20,6 +21,28 @@ ModeHistory& lane_at(std::array<ModeHistory, W>& z, int j) { return z[j]; }
 inline void set_lane(bool& q, int, bool value) { q = value; }
 template <int W>
 void set_lane(LaneMask<W>& q, int j, bool value) { q.m[j] = value ? -1 : 0; }
+
+// c ? a : b; for lanes a blend of the bits (select()'s result), which GCC cannot turn into a branch per lane
+// that computes a or b only where needed (it did, for the series below: scalar code and divisions).
+inline double pick(bool c, double a, double b) { return c ? a : b; }
+template <int W>
+[[gnu::always_inline]] inline Lane<W> pick(const LaneMask<W>& c, const Lane<W>& a, const Lane<W>& b) {
+  Lane<W> r;
+  for (int i = 0; i < W; ++i) r.v[i] = from_bits((bits_of(a.v[i]) & c.m[i]) | (bits_of(b.v[i]) & ~c.m[i]));
+  return r;
+}
+template <int W>
+[[gnu::always_inline]] inline bool all_lanes(const LaneMask<W>& c) {
+  std::int64_t r = -1;
+  for (int i = 0; i < W; ++i) r &= c.m[i];
+  return r != 0;
+}
+template <int W>
+[[gnu::always_inline]] inline bool any_lane(const LaneMask<W>& c) {
+  std::int64_t r = 0;
+  for (int i = 0; i < W; ++i) r |= c.m[i];
+  return r != 0;
+}
 
 // phi, b1, b2 = int_0^tau e^{-lambda s} ((tau - s)/tau)^n ds, n = 0, 1, 2, over 1/lambda: with g = 1 - e,
 // y = 1/x: g, 1 - y g, 1 - 2y + 2y^2 g; their series in x below 0.01.
@@ -42,9 +65,12 @@ template <class V>
 }
 template <int W>
 [[gnu::always_inline]] inline StageMoments<Lane<W>> stage_moments(const Lane<W>& x, const Lane<W>& e, const Lane<W>& y) {
-  const StageMoments<Lane<W>> s = series_moments(x), c = closed_moments(e, y);
+  // Each lane gets its own branch's value; a form no lane needs is not computed (the slow modes: all series).
   const LaneMask<W> small = x < 1e-2;
-  return {select(small, s.phi, c.phi), select(small, s.b1, c.b1), select(small, s.b2, c.b2)};
+  if (all_lanes(small)) return series_moments(x);
+  if (!any_lane(small)) return closed_moments(e, y);
+  const StageMoments<Lane<W>> s = series_moments(x), c = closed_moments(e, y);
+  return {pick(small, s.phi, c.phi), pick(small, s.b1, c.b1), pick(small, s.b2, c.b2)};
 }
 
 // dv/dt with the history (BassetHistory's formula) for the grains of h at the stage p.
@@ -52,7 +78,7 @@ template <class H, class P, class V>
 [[gnu::always_inline]] inline void basset_derivatives(const H& h, const P& p, V* d) {
   constexpr std::size_t modes = BassetKernel::modes;
   const BassetKernel& kernel = h.kernel;
-  const V tau = p.t - h.t_start, inv_tau = select(tau > 0.0, 1.0 / tau, V(0.0));
+  const V tau = p.t - h.t_start, inv_tau = pick(tau > 0.0, 1.0 / tau, V(0.0));
   V sx = 0.0, sy = 0.0, sa = 0.0, sd = 0.0, sb = 0.0;  // separate sums: independent chains
   V e = rhs_exp(-kernel.rate[modes - 1] * tau);  // exp(-lambda_k tau); rates halve: squared mode to mode
   for (std::size_t k = modes; k-- > 0;) {  // slowest first
@@ -60,7 +86,7 @@ template <class H, class P, class V>
     const StageMoments<V> m = stage_moments(V(kernel.rate[k] * tau), e, V(kernel.inv_rate[k] * inv_tau));
     sx += e * h.wz.x[k];
     sy += e * h.wz.y[k];
-    const V bq = select(h.quadratic, m.b2, m.b1);  // b1 in the first step after a reset (sd stays 0)
+    const V bq = pick(h.quadratic, m.b2, m.b1);  // b1 in the first step after a reset (sd stays 0)
     sa += h.w_r[k] * (m.phi - bq);
     sd += h.w_r[k] * (m.b1 - bq);  // times tau below
     sb += h.w_r[k] * bq;
