@@ -79,13 +79,21 @@ template <class H, class P, class V>
   constexpr std::size_t modes = BassetKernel::modes;
   const BassetKernel& kernel = h.kernel;
   const V tau = p.t - h.t_start, inv_tau = pick(tau > 0.0, 1.0 / tau, V(0.0));
-  V sx = 0.0, sy = 0.0, sa = 0.0, sd = 0.0, sb = 0.0;  // separate sums: independent chains
+  // The moments first, then the sums without branches (for lanes: vector code, not a sum per lane).
+  std::array<V, modes> decay;
+  std::array<StageMoments<V>, modes> moments;
   V e = rhs_exp(-kernel.rate[modes - 1] * tau);  // exp(-lambda_k tau); rates halve: squared mode to mode
   for (std::size_t k = modes; k-- > 0;) {  // slowest first
     if (k + 1 < modes) e *= e;
-    const StageMoments<V> m = stage_moments(V(kernel.rate[k] * tau), e, V(kernel.inv_rate[k] * inv_tau));
-    sx += e * h.wz.x[k];
-    sy += e * h.wz.y[k];
+    decay[k] = e;
+    moments[k] = stage_moments(V(kernel.rate[k] * tau), e, V(kernel.inv_rate[k] * inv_tau));
+  }
+  V sx = 0.0, sy = 0.0, sa = 0.0, sd = 0.0, sb = 0.0;  // separate sums: independent chains
+  for (std::size_t k = modes; k-- > 0;) {
+    const V& ek = decay[k];
+    const StageMoments<V>& m = moments[k];
+    sx += ek * h.wz.x[k];
+    sy += ek * h.wz.y[k];
     const V bq = pick(h.quadratic, m.b2, m.b1);  // b1 in the first step after a reset (sd stays 0)
     sa += h.w_r[k] * (m.phi - bq);
     sd += h.w_r[k] * (m.b1 - bq);  // times tau below
