@@ -400,7 +400,7 @@ std::vector<SaltationModel> scene_models(const Scene& scene, int count) {
 // The lane runner of integrator.lanes when the scene's flights fit in lanes, else none (the scalar loop).
 struct FlightEngine {
   std::unique_ptr<flight::LaneRunner> lanes;
-  std::string description;  // "lanes: 8 (avx512)", "scalar (basset not vectorised)"
+  std::string description;  // "lanes: 8 (avx512)", "scalar (stochastic grain collisions not vectorised)"
 };
 
 FlightEngine choose_engine(const flight::FlightSetup& setup) {
