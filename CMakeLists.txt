@@ -81,6 +81,13 @@ saltation_layer(flight
   LINKS saltation_config)
 set_source_files_properties(src/flight/lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(src/flight/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma")
+if(SALTATION_SANITIZE OR SALTATION_FUZZ)
+  # Line tables only (-g1) in the sanitizer and fuzz builds: reports keep file and line, and GCC skips variable tracking,
+  # which on the lanes' huge inlined right-hand sides first runs out of its size limit and then starts over
+  # (lanes_w2.cpp: 15 CPU-minutes with -g, 8 with -g0), most of the CI's sanitizer build.
+  set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
+               APPEND PROPERTY COMPILE_OPTIONS -g1)
+endif()
 saltation_layer(ensemble
   SOURCES src/ensemble/ensemble.cpp src/ensemble/entrainment.cpp src/ensemble/parallel.cpp src/ensemble/pilot.cpp src/ensemble/study.cpp src/ensemble/warnings.cpp
   LINKS saltation_flight OpenMP::OpenMP_CXX)
