@@ -88,6 +88,12 @@ if(SALTATION_SANITIZE OR SALTATION_FUZZ)
   set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
                APPEND PROPERTY COMPILE_OPTIONS -g1)
 endif()
+if(SALTATION_FUZZ)
+  # The fuzz targets never fly a grain (fuzz_cli removes the commands' callbacks), so the lanes units are only
+  # linked: -O0 builds them in a third of the CPU time (clang, lanes_w8.cpp: 2.2 CPU-minutes against over 6 at -O2).
+  set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
+               APPEND PROPERTY COMPILE_OPTIONS -O0)
+endif()
 saltation_layer(ensemble
   SOURCES src/ensemble/ensemble.cpp src/ensemble/entrainment.cpp src/ensemble/parallel.cpp src/ensemble/pilot.cpp src/ensemble/study.cpp src/ensemble/warnings.cpp
   LINKS saltation_flight OpenMP::OpenMP_CXX)
