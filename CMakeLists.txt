@@ -81,6 +81,10 @@ saltation_layer(flight
   LINKS saltation_config)
 set_source_files_properties(src/flight/lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(src/flight/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma")
+# -O2, not Release's -O3, for the lanes: at -O3 GCC 12 leaves the step controller's error norm in scalar code and the
+# 8 lanes run 10 % slower (same bits; docs/performance.md, "Optimisation level"); it also compiles faster.
+set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
+             APPEND PROPERTY COMPILE_OPTIONS $<$<CONFIG:Release>:-O2>)
 if(SALTATION_SANITIZE OR SALTATION_FUZZ)
   # Line tables only (-g1) in the sanitizer and fuzz builds: reports keep file and line, and GCC skips variable tracking,
   # which on the lanes' huge inlined right-hand sides first runs out of its size limit and then starts over
