@@ -186,7 +186,7 @@ TEST_CASE("events: a flight's impact time and apex height agree with toms748 on 
 
 TEST_CASE("events: lane flights' impacts agree with toms748 on each lane's dense output", "[flight][events][lanes]") {
   constexpr int W = 4;
-  LaneDormandPrince<4, W> lanes(1e-4, 1e-7, 4);
+  LaneDormandPrince<4, W> lanes(1e-4, 1e-7);
   const LinearDrag sys;
   for (int j = 0; j < W; ++j) {
     const std::array<double, 4> x{0.0, 0.5, 1.0 + j, 0.5 + 0.7 * j};

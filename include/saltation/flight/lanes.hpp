@@ -83,9 +83,9 @@ void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t, 
 template <int W, class Sys>
 class LaneFlights {
  public:
-  using St = LaneDormandPrince<Sys::N, W>;
+  using St = LaneDormandPrince<Sys::N, W, 4>;  // the error norm on the position and velocity
   LaneFlights(const FlightSetup& m, const Sys& sys)
-      : m_(m), sys_(sys), st_(m.scene.integrator.rtol, m.scene.integrator.atol, 4) {
+      : m_(m), sys_(sys), st_(m.scene.integrator.rtol, m.scene.integrator.atol) {
     if constexpr (kTurbulent) sys_.flow.lanes = &lane_paths_;  // lane j sees paths_[j], as lane vectors
   }
 

@@ -3,6 +3,10 @@
 // norm and dense output of numerics/integrator.hpp, with every lane's own time, step size and accept/reject.
 // One call of try_step() is one attempt on every lane. The PI controller raises err to its powers with
 // fast_exp of a sum of multiples of fast_log(err) instead of std::pow (one log and one exp per attempt).
+// The error norm covers the first C components, a compile-time count so that its loop is vector code. The dense
+// output is lazy: an attempt keeps its stages, and a lane's polynomial is built (scalar, with the operations of
+// the vector formula, so the same bits) when dense() first asks for it, or when the lane's next attempt is
+// rejected (the attempt after that overwrites the stages); most steps never need one (loop.hpp, value_at).
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -12,15 +16,16 @@
 
 namespace saltation {
 
-template <std::size_t N, int W>
+template <std::size_t N, int W, std::size_t C = N>
 class LaneDormandPrince {
+  static_assert(C <= N, "the error norm covers the first C of the N components");
+
  public:
   using L = Lane<W>;
   using State = std::array<L, N>;
   using Scalar = std::array<double, N>;
 
-  LaneDormandPrince(double rtol, double atol, std::size_t controlled)
-      : rtol_(rtol), atol_(atol), controlled_(controlled < N ? controlled : N) {}
+  LaneDormandPrince(double rtol, double atol) : rtol_(rtol), atol_(atol) {}
 
   // Starts lane j at (x0, t0) with step h0; dx0 is the right-hand side there (FSAL's first stage).
   void start_lane(int j, const Scalar& x0, const Scalar& dx0, double t0, double h0) {
@@ -29,6 +34,7 @@ class LaneDormandPrince {
       k1_[i][j] = dx0[i];
       r1_[i][j] = r2_[i][j] = r3_[i][j] = r4_[i][j] = r5_[i][j] = 0.0;
     }
+    fresh_.m[j] = 0;
     t_[j] = t_old_[j] = t0;
     h_[j] = h0;
     log_err_old_[j] = kLogErrFloor;
@@ -48,25 +54,31 @@ class LaneDormandPrince {
                             a65 = -5103.0 / 18656;
     static constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                             b6 = 11.0 / 84;
+    Stages& s = stages_[1 - cur_];  // the other set holds the stages of lanes whose polynomial is unbuilt
     const L h = h_, t = t_;
+    s.h = h;
+    for (std::size_t i = 0; i < N; ++i) {
+      s.x[i] = x_[i];
+      s.k1[i] = k1_[i];
+    }
     State tmp;
     for (std::size_t i = 0; i < N; ++i) tmp[i] = x_[i] + h * a21 * k1_[i];
     sys(tmp, k2_, t + c2 * h);
     for (std::size_t i = 0; i < N; ++i) tmp[i] = x_[i] + h * (a31 * k1_[i] + a32 * k2_[i]);
-    sys(tmp, k3_, t + c3 * h);
-    for (std::size_t i = 0; i < N; ++i) tmp[i] = x_[i] + h * (a41 * k1_[i] + a42 * k2_[i] + a43 * k3_[i]);
-    sys(tmp, k4_, t + c4 * h);
+    sys(tmp, s.k3, t + c3 * h);
+    for (std::size_t i = 0; i < N; ++i) tmp[i] = x_[i] + h * (a41 * k1_[i] + a42 * k2_[i] + a43 * s.k3[i]);
+    sys(tmp, s.k4, t + c4 * h);
     for (std::size_t i = 0; i < N; ++i)
-      tmp[i] = x_[i] + h * (a51 * k1_[i] + a52 * k2_[i] + a53 * k3_[i] + a54 * k4_[i]);
-    sys(tmp, k5_, t + c5 * h);
+      tmp[i] = x_[i] + h * (a51 * k1_[i] + a52 * k2_[i] + a53 * s.k3[i] + a54 * s.k4[i]);
+    sys(tmp, s.k5, t + c5 * h);
     for (std::size_t i = 0; i < N; ++i)
-      tmp[i] = x_[i] + h * (a61 * k1_[i] + a62 * k2_[i] + a63 * k3_[i] + a64 * k4_[i] + a65 * k5_[i]);
-    sys(tmp, k6_, t + h);
+      tmp[i] = x_[i] + h * (a61 * k1_[i] + a62 * k2_[i] + a63 * s.k3[i] + a64 * s.k4[i] + a65 * s.k5[i]);
+    sys(tmp, s.k6, t + h);
     for (std::size_t i = 0; i < N; ++i)
-      xnew_[i] = x_[i] + h * (b1 * k1_[i] + b3 * k3_[i] + b4 * k4_[i] + b5 * k5_[i] + b6 * k6_[i]);
-    sys(xnew_, k7_, t + h);
+      s.xnew[i] = x_[i] + h * (b1 * k1_[i] + b3 * s.k3[i] + b4 * s.k4[i] + b5 * s.k5[i] + b6 * s.k6[i]);
+    sys(s.xnew, s.k7, t + h);
     for (int j = 0; j < W; ++j) evaluations_[j] += 6;
-    return control(h);
+    return control(h, s);
   }
 
   // Bounds lane j's next step; keeps the controller's own proposal when smaller.
@@ -83,8 +95,9 @@ class LaneDormandPrince {
   }
   // Lane j's state at previous_time(j): its dense polynomial's constant term.
   Scalar previous_state(int j) const {
+    const State& x0 = fresh_.m[j] ? stages_[cur_].x : r1_;
     Scalar s;
-    for (std::size_t i = 0; i < N; ++i) s[i] = r1_[i][j];
+    for (std::size_t i = 0; i < N; ++i) s[i] = x0[i][j];
     return s;
   }
   // Lane j's first stage, the right-hand side at current_time (FSAL), and its replacement after a jump of the
@@ -98,6 +111,7 @@ class LaneDormandPrince {
     for (std::size_t i = 0; i < N; ++i) k1_[i][j] = dx[i];
   }
   double dense(int j, double t, std::size_t i) const {
+    if (fresh_.m[j]) build_dense(j, stages_[cur_]);
     const double th = (t - t_old_[j]) / (t_[j] - t_old_[j]), th1 = 1.0 - th;
     return r1_[i][j] + th * (r2_[i][j] + th1 * (r3_[i][j] + th * (r4_[i][j] + th1 * r5_[i][j])));
   }
@@ -108,13 +122,20 @@ class LaneDormandPrince {
   static constexpr double kLn09 = -0.10536051565782630123;  // ln 0.9
 
   // The max-norm error, then Hairer's PI control (beta = 0.04) lane by lane, as DormandPrince::step.
-  LaneMask<W> control(const L& h) {
+  // One attempt's stages (k2 is not needed by the dense output) and its start: lane j's dense polynomial is
+  // built from them.
+  struct Stages {
+    L h = 0.0;
+    State x{}, k1{}, k3{}, k4{}, k5{}, k6{}, k7{}, xnew{};
+  };
+
+  LaneMask<W> control(const L& h, const Stages& s) {
     static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                             e6 = 22.0 / 525, e7 = -1.0 / 40;
     L err = 0.0;
-    for (std::size_t i = 0; i < controlled_; ++i) {
-      const L e = h * (e1 * k1_[i] + e3 * k3_[i] + e4 * k4_[i] + e5 * k5_[i] + e6 * k6_[i] + e7 * k7_[i]);
-      const L sc = atol_ + rtol_ * lane_max(abs(x_[i]), abs(xnew_[i]));
+    for (std::size_t i = 0; i < C; ++i) {
+      const L e = h * (e1 * k1_[i] + e3 * s.k3[i] + e4 * s.k4[i] + e5 * s.k5[i] + e6 * s.k6[i] + e7 * s.k7[i]);
+      const L sc = atol_ + rtol_ * lane_max(abs(x_[i]), abs(s.xnew[i]));
       err = lane_max(err, abs(e) / sc);
     }
     err = select(err < INFINITY, err, L(1e10));
@@ -124,39 +145,55 @@ class LaneDormandPrince {
     const L factor = fast_exp(kLn09 - 0.17 * log_err + select(accepted, 0.04 * log_err_old_, L(0.0)));
     const L h_accepted = h * lane_min(L(10.0), lane_max(L(0.2), factor));
     const L h_rejected = h * lane_max(L(0.2), factor);
-    prepare_dense(h, accepted);
+    keep_dense(accepted);
     log_err_old_ = select(accepted, lane_max(log_err, L(kLogErrFloor)), log_err_old_);
     t_old_ = select(accepted, t_, t_old_);
     t_ = select(accepted, t_ + h, t_);
     for (std::size_t i = 0; i < N; ++i) {
-      x_[i] = select(accepted, xnew_[i], x_[i]);
-      k1_[i] = select(accepted, k7_[i], k1_[i]);  // FSAL
+      x_[i] = select(accepted, s.xnew[i], x_[i]);
+      k1_[i] = select(accepted, s.k7[i], k1_[i]);  // FSAL
     }
     h_ = select(accepted, h_accepted, h_rejected);
     return accepted;
   }
 
-  void prepare_dense(const L& h, const LaneMask<W>& accepted) {
+  // After an attempt: a lane rejected now keeps its last polynomial, built from the previous attempt's stages
+  // before the next attempt overwrites them; the accepted lanes' polynomials wait in this attempt's stages.
+  void keep_dense(const LaneMask<W>& accepted) {
+    for (int j = 0; j < W; ++j)
+      if (fresh_.m[j] && !accepted.m[j]) build_dense(j, stages_[cur_]);
+    fresh_ = accepted;
+    cur_ = 1 - cur_;
+  }
+
+  // Lane j's dense coefficients from the stages of its last accepted step (the vector formula's operations).
+  void build_dense(int j, const Stages& s) const {
     static constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
                             d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
                             d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+    const double h = s.h[j];
     for (std::size_t i = 0; i < N; ++i) {
-      const L ydiff = xnew_[i] - x_[i];
-      const L bspl = h * k1_[i] - ydiff;
-      r1_[i] = select(accepted, x_[i], r1_[i]);
-      r2_[i] = select(accepted, ydiff, r2_[i]);
-      r3_[i] = select(accepted, bspl, r3_[i]);
-      r4_[i] = select(accepted, ydiff - h * k7_[i] - bspl, r4_[i]);
-      r5_[i] = select(accepted,
-                      h * (d1 * k1_[i] + d3 * k3_[i] + d4 * k4_[i] + d5 * k5_[i] + d6 * k6_[i] + d7 * k7_[i]), r5_[i]);
+      const double ydiff = s.xnew[i][j] - s.x[i][j];
+      const double bspl = h * s.k1[i][j] - ydiff;
+      r1_[i][j] = s.x[i][j];
+      r2_[i][j] = ydiff;
+      r3_[i][j] = bspl;
+      r4_[i][j] = ydiff - h * s.k7[i][j] - bspl;
+      r5_[i][j] = h * (d1 * s.k1[i][j] + d3 * s.k3[i][j] + d4 * s.k4[i][j] + d5 * s.k5[i][j] + d6 * s.k6[i][j] +
+                       d7 * s.k7[i][j]);
     }
+    fresh_.m[j] = 0;
   }
 
   double rtol_, atol_;
-  std::size_t controlled_;
   L t_ = 0.0, t_old_ = 0.0, h_ = 0.0, log_err_old_ = 0.0;
-  State x_{}, xnew_{}, k1_{}, k2_{}, k3_{}, k4_{}, k5_{}, k6_{}, k7_{};
-  State r1_{}, r2_{}, r3_{}, r4_{}, r5_{};
+  State x_{}, k1_{}, k2_{};
+  std::array<Stages, 2> stages_{};  // the last attempt's (cur_) and the one before
+  int cur_ = 0;
+  // The dense coefficients, and the lanes whose coefficients are still to be built from stages_[cur_]: a cache
+  // that the const dense() fills (mutable: the values seen are those of an eager build).
+  mutable State r1_{}, r2_{}, r3_{}, r4_{}, r5_{};
+  mutable LaneMask<W> fresh_{};
   std::array<std::uint64_t, W> evaluations_{};
 };
 
