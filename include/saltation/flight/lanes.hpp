@@ -263,7 +263,7 @@ class LaneFlights {
       lane_paths_.load(j, paths_[j]);
     }
     reset_history(j, x);
-    restart(j, x, 0.0, 0.05);
+    restart(j, x, 0.0, takeoff_step(m_, x[2], x[3]));
     if constexpr (kTurbulent) st_.limit_next_step(j, paths_[j].t_to - 0.0);
     return 1;
   }

@@ -90,12 +90,13 @@ struct ImpactEvent {
     return {true, ga > 0.0 ? locate(height, ta, te, ga, g_end) : ta};
   }
 
-  // Descending: end the next step a little past the linearly predicted impact, so that its
-  // stages do not reach deep below the plane, where the near-bed flow is steep and then zero.
+  // Descending: end the next step at the linearly predicted impact, so that its stages do not reach below
+  // the plane, where the near-bed flow is steep and then zero; a falling grain accelerates, so the step
+  // mostly lands (1.5 x the prediction cost 0.25 rejections per hop, docs/performance.md "Evaluations per hop").
   template <class Stepper>
   [[gnu::always_inline]] static void limit_next_step(Stepper& st) {
     const auto& x = st.state();
-    if (x[3] < 0.0) st.limit_next_step(std::max(1.5 * (x[1] - 0.5) / -x[3], 1e-3));
+    if (x[3] < 0.0) st.limit_next_step(std::max((x[1] - 0.5) / -x[3], 1e-3));
   }
   static constexpr double start_height() { return 0.5; }
   template <class Stepper>
@@ -138,7 +139,7 @@ class BedContactEvent {
   }
 
   // Descending: end the next step a little past the linearly predicted passage through the lowest
-  // contact height (a pocket, sqrt(3)/2 - 1/2), as ImpactEvent does for the plane.
+  // contact height (a pocket, sqrt(3)/2 - 1/2); ImpactEvent's plane is flat, this row is not.
   template <class Stepper>
   [[gnu::always_inline]] static void limit_next_step(Stepper& st) {
     const auto& x = st.state();
@@ -261,6 +262,15 @@ class TrajectoryRecorder {
 // (The per-step pieces above are forced inline: inside the loop the compiler shares their dense-output
 // evaluations, as it did when they were one function.)
 
+// A hop's first step, the same in the scalar loop and the lanes: a fraction of the takeoff's time scale |v0| / g'
+// (g' the submerged weight per unit inertia), scaled with the tolerance as a 5(4) pair's step (rtol^(1/5)).
+// It replaces a fixed 0.05 D/U that the controller first had to grow (docs/flight.md).
+inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
+  const double g = m.params.weight * m.params.inv_mass;
+  const double h = 0.08 * std::hypot(vx, vy) / g * std::pow(m.scene.integrator.rtol / 1e-4, 0.2);
+  return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
+}
+
 // Error control on position and velocity; history states only act through the velocity.
 template <class Stepper, class Sys>
 Stepper start_stepper(const FlightSetup& m, Sys& sys, const typename Sys::State& x, double t, double h) {
@@ -324,7 +334,7 @@ Flight integrate_flight(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& e
   x[2] = v0.x() / m.U;
   x[3] = v0.y() / m.U;
   sys.reset_history(x);
-  Stepper st = start_stepper<Stepper>(m, sys, x, 0.0, 0.05);
+  Stepper st = start_stepper<Stepper>(m, sys, x, 0.0, takeoff_step(m, x[2], x[3]));
   recorder.start(x);
   CollisionClock clock(m, engine);
   const FluidClock<typename Sys::Flow> fluid(sys);
