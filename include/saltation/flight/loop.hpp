@@ -264,8 +264,10 @@ class TrajectoryRecorder {
 
 // A hop's first step, the same in the scalar loop and the lanes: a fraction of the takeoff's time scale |v0| / g'
 // (g' the submerged weight per unit inertia), scaled with the tolerance as a 5(4) pair's step (rtol^(1/5)).
-// It replaces a fixed 0.05 D/U that the controller first had to grow (docs/flight.md).
+// It replaces a fixed 0.05 D/U that the controller first had to grow (docs/flight.md), but for the Basset history
+// (its sqrt(t) onset sets the first step) and Verner's 7(6) pair (another order), which keep that start.
 inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
+  if (m.selection.basset || m.scene.integrator.stepper == StepperKind::Verner) return 0.05;
   const double g = m.params.weight * m.params.inv_mass;
   const double h = 0.08 * std::hypot(vx, vy) / g * std::pow(m.scene.integrator.rtol / 1e-4, 0.2);
   return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
