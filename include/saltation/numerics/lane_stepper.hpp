@@ -121,7 +121,6 @@ class LaneDormandPrince {
   static inline const double kLogErrFloor = fast_log(kErrFloor);
   static constexpr double kLn09 = -0.10536051565782630123;  // ln 0.9
 
-  // The max-norm error, then Hairer's PI control (beta = 0.04) lane by lane, as DormandPrince::step.
   // One attempt's stages (k2 is not needed by the dense output) and its start: lane j's dense polynomial is
   // built from them.
   struct Stages {
@@ -129,6 +128,7 @@ class LaneDormandPrince {
     State x{}, k1{}, k3{}, k4{}, k5{}, k6{}, k7{}, xnew{};
   };
 
+  // The max-norm error, then Hairer's PI control (beta = 0.04) lane by lane, as DormandPrince::step.
   LaneMask<W> control(const L& h, const Stages& s) {
     static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                             e6 = 22.0 / 525, e7 = -1.0 / 40;
@@ -167,7 +167,8 @@ class LaneDormandPrince {
   }
 
   // Lane j's dense coefficients from the stages of its last accepted step (the vector formula's operations).
-  void build_dense(int j, const Stages& s) const {
+  // Not inlined: it runs at most once per step, and inlined at every dense() call it slowed the lanes' compile.
+  [[gnu::noinline]] void build_dense(int j, const Stages& s) const {
     static constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
                             d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
                             d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
