@@ -30,11 +30,17 @@ double max_ulps(F fast, G exact, double lo, double hi, bool log_uniform) {
 }
 }  // namespace
 
-TEST_CASE("fast_exp is within 2 ulp of std::exp over the range the flight uses", "[numerics][lanes]") {
+TEST_CASE("fast_exp is within 1 ulp of std::exp over the range the flight uses", "[numerics][lanes]") {
   const auto fast = [](double x) { return fast_exp(x); };
   const auto exact = [](double x) { return std::exp(x); };
-  CHECK(max_ulps(fast, exact, -30.0, 30.0, false) <= 2.0);    // drag: 0.687 and -1.16 times ln Re
-  CHECK(max_ulps(fast, exact, -700.0, 700.0, false) <= 2.0);  // the controller's err^0.17, any err
+  CHECK(max_ulps(fast, exact, -30.0, 30.0, false) <= 1.0);    // drag: 0.687 and -1.16 times ln Re
+  CHECK(max_ulps(fast, exact, -700.0, 700.0, false) <= 1.0);  // the controller's err^0.17, any err
+  CHECK(max_ulps(fast, exact, -0.35, 0.35, false) <= 1.0);    // the polynomial's own range (n = 0)
+  CHECK(max_ulps(fast, exact, 1e-12, 1e-3, true) <= 1.0);     // tiny arguments, both signs
+  CHECK(max_ulps([&](double x) { return fast(-x); }, [&](double x) { return exact(-x); }, 1e-12, 1e-3, true) <= 1.0);
+  CHECK(max_ulps(fast, exact, 705.0, 709.0, false) <= 1.0);   // up to the saturation
+  CHECK(max_ulps(fast, exact, -708.0, -704.0, false) <= 1.0);
+  CHECK(fast_exp(1000.0) == fast_exp(709.0));
   CHECK(fast_exp(0.0) == 1.0);
   CHECK(fast_exp(-1e300) == Approx(std::exp(-708.0)));  // saturates, finite
   CHECK(fast_exp(-std::numeric_limits<double>::infinity()) == fast_exp(-708.0));
@@ -48,6 +54,16 @@ TEST_CASE("fast_log is within 1 ulp of std::log, with its special values", "[num
   CHECK(max_ulps(fast, exact, 1e-300, 1e300, true) <= 1.0);
   CHECK(max_ulps(fast, exact, 0.5, 2.0, false) <= 1.0);       // near 1, where log is small
   CHECK(max_ulps(fast, exact, 1e-320, 1e-308, true) <= 1.0);  // subnormals
+  CHECK(max_ulps(fast, exact, 4.9e-324, 1e-320, true) <= 1.0);
+  CHECK(max_ulps(fast, exact, 1e300, 1.7976931348623157e308, true) <= 1.0);
+  CHECK(max_ulps(fast, exact, 1.0 - 1.0 / 64, 1.0 + 1.0 / 32, false) <= 1.0);  // the table's entries next to 1
+  CHECK(max_ulps(fast, exact, 1.0 - 1e-6, 1.0 + 1e-6, false) <= 1.0);
+  for (const double edge : {1.0 - 1.0 / 256, 1.0 + 1.0 / 128, 0.6875, 1.375, 2.0}) {  // subintervals' edges
+    double x = edge;
+    for (int i = 0; i < 50; ++i) x = std::nextafter(x, 0.0);
+    for (int i = 0; i < 100; ++i, x = std::nextafter(x, INFINITY)) CHECK(ulps(fast(x), exact(x)) <= 1.0);
+  }
+  CHECK(fast_log(std::numeric_limits<double>::denorm_min()) == Approx(std::log(4.9406564584124654e-324)));
   CHECK(fast_log(1.0) == 0.0);
   CHECK(fast_log(0.0) == -std::numeric_limits<double>::infinity());
   CHECK(std::isnan(fast_log(-1.0)));
@@ -74,6 +90,26 @@ TEST_CASE("every lane of every width gives the scalar function's bits", "[numeri
       REQUIRE(std::memcmp(&l8.v[i], &l, sizeof l) == 0);
       if (i < 4) REQUIRE(std::memcmp(&e4.v[i], &e, sizeof e) == 0);
       if (i < 2) REQUIRE(std::memcmp(&l2.v[i], &l, sizeof l) == 0);
+    }
+  }
+}
+
+TEST_CASE("every lane gives the scalar function's bits at the special values and over the whole range", "[numerics][lanes]") {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double specials[] = {0.0, -0.0, 4.9406564584124654e-324, 1e-310, 2.2250738585072014e-308, 1.0, -1.0, 0.6875,
+                             1.375, 1.0 - 1.0 / 256, 1.0 + 1.0 / 128, 709.5, -708.5, 1e300, inf, -inf,
+                             std::numeric_limits<double>::quiet_NaN(), 1.7976931348623157e308};
+  std::mt19937_64 gen(5);
+  std::uniform_int_distribution<int> pick(0, sizeof specials / sizeof specials[0] - 1);
+  std::uniform_real_distribution<double> u(-700.0, 700.0);
+  for (int rep = 0; rep < 2000; ++rep) {
+    Lane<8> x8;
+    for (int i = 0; i < 8; ++i) x8[i] = rep % 2 ? specials[pick(gen)] : std::exp(u(gen));  // log-uniform, wide
+    const Lane<8> e8 = fast_exp(x8), l8 = fast_log(x8);
+    for (int i = 0; i < 8; ++i) {
+      const double e = fast_exp(x8[i]), l = fast_log(x8[i]);
+      REQUIRE(std::memcmp(&e8.v[i], &e, sizeof e) == 0);
+      REQUIRE(std::memcmp(&l8.v[i], &l, sizeof l) == 0);
     }
   }
 }
