@@ -22,8 +22,9 @@ double max_ulps(F fast, G exact, double lo, double hi, bool log_uniform) {
   std::mt19937_64 gen(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   double worst = 0.0;
+  const double span = log_uniform ? std::log(hi) - std::log(lo) : hi - lo;  // hi / lo may overflow
   for (int i = 0; i < 200000; ++i) {
-    const double x = log_uniform ? lo * std::pow(hi / lo, u(gen)) : lo + (hi - lo) * u(gen);
+    const double x = log_uniform ? std::exp(std::log(lo) + span * u(gen)) : lo + span * u(gen);
     worst = std::max(worst, ulps(fast(x), exact(x)));
   }
   return worst;
