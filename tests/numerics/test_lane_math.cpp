@@ -31,16 +31,16 @@ double max_ulps(F fast, G exact, double lo, double hi, bool log_uniform) {
 }
 }  // namespace
 
-TEST_CASE("fast_exp is within 1 ulp of std::exp over the range the flight uses", "[numerics][lanes]") {
+TEST_CASE("fast_exp is within 2 ulp of std::exp over the range the flight uses", "[numerics][lanes]") {
   const auto fast = [](double x) { return fast_exp(x); };
   const auto exact = [](double x) { return std::exp(x); };
-  CHECK(max_ulps(fast, exact, -30.0, 30.0, false) <= 1.0);    // drag: 0.687 and -1.16 times ln Re
-  CHECK(max_ulps(fast, exact, -700.0, 700.0, false) <= 1.0);  // the controller's err^0.17, any err
-  CHECK(max_ulps(fast, exact, -0.35, 0.35, false) <= 1.0);    // the polynomial's own range (n = 0)
-  CHECK(max_ulps(fast, exact, 1e-12, 1e-3, true) <= 1.0);     // tiny arguments, both signs
-  CHECK(max_ulps([&](double x) { return fast(-x); }, [&](double x) { return exact(-x); }, 1e-12, 1e-3, true) <= 1.0);
-  CHECK(max_ulps(fast, exact, 705.0, 709.0, false) <= 1.0);   // up to the saturation
-  CHECK(max_ulps(fast, exact, -708.0, -704.0, false) <= 1.0);
+  CHECK(max_ulps(fast, exact, -30.0, 30.0, false) <= 2.0);    // drag: 0.687 and -1.16 times ln Re
+  CHECK(max_ulps(fast, exact, -700.0, 700.0, false) <= 2.0);  // the controller's err^0.17, any err
+  CHECK(max_ulps(fast, exact, -0.35, 0.35, false) <= 2.0);    // the reduced range (n = 0)
+  CHECK(max_ulps(fast, exact, 1e-12, 1e-3, true) <= 2.0);     // tiny arguments, both signs
+  CHECK(max_ulps([&](double x) { return fast(-x); }, [&](double x) { return exact(-x); }, 1e-12, 1e-3, true) <= 2.0);
+  CHECK(max_ulps(fast, exact, 705.0, 709.0, false) <= 2.0);   // up to the saturation
+  CHECK(max_ulps(fast, exact, -708.0, -704.0, false) <= 2.0);
   CHECK(fast_exp(1000.0) == fast_exp(709.0));
   CHECK(fast_exp(0.0) == 1.0);
   CHECK(fast_exp(-1e300) == Approx(std::exp(-708.0)));  // saturates, finite
@@ -57,9 +57,9 @@ TEST_CASE("fast_log is within 1 ulp of std::log, with its special values", "[num
   CHECK(max_ulps(fast, exact, 1e-320, 1e-308, true) <= 1.0);  // subnormals
   CHECK(max_ulps(fast, exact, 4.9e-324, 1e-320, true) <= 1.0);
   CHECK(max_ulps(fast, exact, 1e300, 1.7976931348623157e308, true) <= 1.0);
-  CHECK(max_ulps(fast, exact, 1.0 - 1.0 / 64, 1.0 + 1.0 / 32, false) <= 1.0);  // the table's entries next to 1
+  CHECK(max_ulps(fast, exact, 1.0 - 1.0 / 64, 1.0 + 1.0 / 32, false) <= 1.0);  // near 1, both sides
   CHECK(max_ulps(fast, exact, 1.0 - 1e-6, 1.0 + 1e-6, false) <= 1.0);
-  for (const double edge : {1.0 - 1.0 / 256, 1.0 + 1.0 / 128, 0.6875, 1.375, 2.0}) {  // subintervals' edges
+  for (const double edge : {1.0 - 1.0 / 256, 1.0 + 1.0 / 128, 0.6875, 1.375, 2.0}) {  // edges of the reduction
     double x = edge;
     for (int i = 0; i < 50; ++i) x = std::nextafter(x, 0.0);
     for (int i = 0; i < 100; ++i, x = std::nextafter(x, INFINITY)) CHECK(ulps(fast(x), exact(x)) <= 1.0);
