@@ -65,9 +65,11 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
   };
   const std::vector<Case> cases = {
       {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}, 0.0, 0.0},
-      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4"}, 1e6, 6e5},
+      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4", "integrator.atol=1e-7"}, 0.0, 0.0},
+      {"turbulence none, default rtol", {"flow.turbulence=none"}, 1e6, 6e5},
       {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}, 0.0, 0.0},
-      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4"}, 5e5, 0.0},
+      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4", "integrator.atol=1e-7"}, 0.0, 0.0},
+      {"turbulent (default), default rtol", {}, 5e5, 0.0},
       {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}, 1.5e5, 0.0},
       {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}, 1.5e5, 0.0},
   };

@@ -103,8 +103,8 @@ const char* to_string(StepperKind kind);
 
 struct IntegratorSpec {
   StepperKind stepper = StepperKind::DormandPrince;
-  double rtol = 1e-4;            // from the work-precision diagram (docs/performance.md); trajectory: 1e-8
-  double atol = 1e-7;            // on the state scaled by D and u* (docs/model.md)
+  double rtol = 1e-3;            // from the work-precision diagram (docs/performance.md); trajectory: 1e-8
+  double atol = 1e-6;            // on the state scaled by D and u* (docs/model.md)
   std::uint64_t max_steps = 100000;   // per hop
   double max_hop_time = 1000.0;  // per hop, in D/u* (key: integrator.max_hop_time_D_ustar)
   int lanes = 0;  // grains per SIMD vector in ensemble runs: 0 = the widest the CPU has, -1 = the scalar engine
