@@ -527,6 +527,45 @@ TEST_CASE("sub-models: the standard drag term is (3/4) C_D(Re) |u_r| u_r of drag
   }
 }
 
+TEST_CASE("sub-models: the lanes' standard drag (one division) is the scalar term to 1e-14, also at u_r = 0",
+          "[flight][forces][lanes]") {
+  flight::Params p{};
+  p.reynolds = 25.0;
+  p.stokes = 18.0 / p.reynolds;
+  const flight::StandardDrag standard(p);
+  const UniformFlow flow{0.0};
+  const double mags[8] = {0.0, 1e-300, 1e-200, 1e-3, 0.1, 1.0, 10.0, 400.0};
+  Lane<8> urx, ury, zero(0.0), ax(0.0), ay(0.0);
+  for (int j = 0; j < 8; ++j) urx[j] = 0.8 * mags[j], ury[j] = -0.6 * mags[j];
+  const flight::Point<UniformFlow, Lane<8>> lanes{flow, nullptr, zero, -urx, -ury, urx, ury, zero, zero};
+  standard.add(lanes, ax, ay);
+  for (int j = 0; j < 8; ++j) {
+    const flight::Point<UniformFlow> point{flow, nullptr, 1.0, -urx[j], -ury[j], urx[j], ury[j], 0.0, 0.0};
+    double sx = 0.0, sy = 0.0;
+    standard.add(point, sx, sy);
+    INFO("|u_r| = " << mags[j]);
+    CHECK(std::isfinite(ax[j]));
+    CHECK(ax[j] == Approx(sx).epsilon(1e-14).margin(1e-300));
+    CHECK(ay[j] == Approx(sy).epsilon(1e-14).margin(1e-300));
+  }
+}
+
+TEST_CASE("sub-models: the lanes' lift profile (two logs, one division) is the scalar log law to 1e-14",
+          "[flight][forces][lanes]") {
+  const Scene scene = testing::sand_log_law();
+  const flight::FlightSetup m = flight::make_flight_setup(scene);
+  const LogLawFlow flow = flight::make_log_law(scene, m.U);
+  const double heights[8] = {-flow.zero_plane - 2.0, -flow.zero_plane, -0.3, 0.0, 0.5, 3.0, flow.top, flow.top + 5.0};
+  Lane<8> ya, yb, ua, ub;
+  for (int j = 0; j < 8; ++j) ya[j] = heights[j] + 0.5, yb[j] = heights[j] - 0.5;
+  flow.velocity_pair(ya, yb, ua, ub);
+  for (int j = 0; j < 8; ++j) {
+    INFO("y = " << heights[j]);
+    CHECK(ua[j] == Approx(flow.velocity(ya[j])).epsilon(1e-14).margin(1e-15));
+    CHECK(ub[j] == Approx(flow.velocity(yb[j])).epsilon(1e-14).margin(1e-15));
+  }
+}
+
 namespace {
 // A drag law defined outside the registry (as a new law would be, before its registration):
 // constant C_D, i.e. dv/dt = -g' - k |v| v in still fluid, with terminal speed w = sqrt(g'/k).

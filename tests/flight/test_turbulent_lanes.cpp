@@ -111,6 +111,22 @@ TEST_CASE("turbulence profiles on lanes: local(Lane<W>) matches local(double) on
   CHECK(l.dcorrelation_dy[2] != Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[2] / (t.top + t.zero_plane)));
 }
 
+TEST_CASE("lift on lanes: streamwise_pair(Lane<W>) (one division for the logs, one for the exps) matches double",
+          "[flight][turbulence][lanes]") {
+  const Fixture fx;
+  const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, nullptr, nullptr};
+  Lane<8> ya, yb, uhat, ua, ub;
+  for (int j = 0; j < kLanes; ++j) ya[j] = fx.y[j] + 0.5, yb[j] = fx.y[j] - 0.5, uhat[j] = 1.5 - 0.4 * j;
+  streamwise_pair(flow, ya, yb, uhat, ua, ub);
+  for (int j = 0; j < kLanes; ++j) {
+    double sa, sb;
+    streamwise_pair(flow, ya[j], yb[j], uhat[j], sa, sb);
+    CHECK(sa == Approx(flow.mean.velocity(ya[j]) + fx.turbulence.sigma_u(ya[j]) * uhat[j]).epsilon(1e-15));
+    CHECK(ua[j] == Approx(sa).epsilon(1e-14).margin(1e-15));
+    CHECK(ub[j] == Approx(sb).epsilon(1e-14).margin(1e-15));
+  }
+}
+
 TEST_CASE("lanes at a fluid sample: the patched first stage is a full evaluation on the new path to 1e-15",
           "[flight][turbulence][lanes]") {
   Fixture fx;

@@ -114,3 +114,55 @@ TEST_CASE("every lane gives the scalar function's bits at the special values and
     }
   }
 }
+
+TEST_CASE("fast_log_pair and fast_exp_pair: one division, fast_log's and fast_exp's bounds, the same bits at every width",
+          "[numerics][lanes]") {
+  std::mt19937_64 gen(9);
+  std::uniform_real_distribution<double> u(-30.0, 30.0);
+  double worst_log = 0.0, worst_exp = 0.0;
+  for (int rep = 0; rep < 20000; ++rep) {
+    Lane<8> a8, b8, la8, lb8, ea8, eb8;
+    for (int i = 0; i < 8; ++i) a8[i] = u(gen), b8[i] = u(gen);
+    fast_exp_pair(a8, b8, ea8, eb8);
+    fast_log_pair(ea8, eb8, la8, lb8);  // log-uniform arguments over e^-30 .. e^30
+    Lane<2> a2, b2, la2, lb2, ea2, eb2;
+    for (int i = 0; i < 2; ++i) a2[i] = a8[i], b2[i] = b8[i];
+    fast_exp_pair(a2, b2, ea2, eb2);
+    fast_log_pair(ea2, eb2, la2, lb2);
+    for (int i = 0; i < 8; ++i) {
+      double la, lb, ea, eb;
+      fast_exp_pair(a8[i], b8[i], ea, eb);
+      fast_log_pair(ea8[i], eb8[i], la, lb);
+      REQUIRE(std::memcmp(&ea8.v[i], &ea, sizeof ea) == 0);
+      REQUIRE(std::memcmp(&lb8.v[i], &lb, sizeof lb) == 0);
+      if (i < 2) REQUIRE(std::memcmp(&la2.v[i], &la, sizeof la) == 0);
+      if (i < 2) REQUIRE(std::memcmp(&eb2.v[i], &eb, sizeof eb) == 0);
+      worst_exp = std::max({worst_exp, ulps(ea, std::exp(a8[i])), ulps(eb, std::exp(b8[i]))});
+      worst_log = std::max({worst_log, ulps(la, std::log(ea8[i])), ulps(lb, std::log(eb8[i]))});
+    }
+  }
+  CHECK(worst_exp <= 2.0);
+  CHECK(worst_log <= 1.0);
+}
+
+TEST_CASE("fast_log_normal: fast_log's bits for positive normal numbers, finite at 0", "[numerics][lanes]") {
+  std::mt19937_64 gen(4);
+  std::uniform_real_distribution<double> u(std::log(2.3e-308), std::log(1.7e308));
+  for (int rep = 0; rep < 20000; ++rep) {
+    Lane<8> x8;
+    for (int i = 0; i < 8; ++i) x8[i] = std::exp(u(gen));
+    const Lane<8> l8 = fast_log_normal(x8), f8 = fast_log(x8);
+    for (int i = 0; i < 8; ++i) REQUIRE(std::memcmp(&l8.v[i], &f8.v[i], sizeof(double)) == 0);
+  }
+  for (const double x : {1.0, 2.0, 0.70710678118654752440, 2.2250738585072014e-308, 1.7976931348623157e308})
+    CHECK(fast_log_normal(x) == fast_log(x));
+  CHECK(fast_log_normal(0.0) == Approx(-1022.0 * std::log(2.0) - std::log(2.0)).epsilon(1e-3));  // the drag at u_r = 0
+}
+
+TEST_CASE("fast_exp_pair saturates like fast_exp", "[numerics][lanes]") {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  double e1, e2;
+  fast_exp_pair(1000.0, -inf, e1, e2);
+  CHECK(e1 == Approx(fast_exp(709.0)));
+  CHECK(e2 == Approx(fast_exp(-708.0)));
+}

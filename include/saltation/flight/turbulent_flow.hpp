@@ -44,13 +44,6 @@ struct TurbulentFlow {
 template <class FlowT>
 inline constexpr bool is_turbulent_v = std::is_same_v<FlowT, TurbulentFlow>;
 
-// The streamwise fluid velocity at height y for the normalised streamwise fluctuation uhat (u' = sigma_u uhat).
-template <class T>
-[[gnu::always_inline]] inline T streamwise(const LogLawFlow& f, const T& y, const T&) { return f.velocity(y); }
-inline double streamwise(const TurbulentFlow& f, double y, double uhat) {
-  return f.mean.velocity(y) + f.turbulence.sigma_u(y) * uhat;
-}
-
 // The fluctuation seen at height y, vertical velocity v, time t: u' = sigma_u(y) uhat, v' = sigma_v(y) w, with
 // uhat = rho(y) w + sqrt(1 - rho^2) c from the path's interpolated state (w, c), and its time derivative along
 // the grain's path, d/dt [sigma(y(t)) state(y(t), t)] = sigma * state rate + dsigma/dy v state (+ drho/dy for uhat).
@@ -98,9 +91,20 @@ template <int W>
   const Lane<W> rw = p.lanes<W>(p.rate_w), rc = p.lanes<W>(p.rate_c), dt = t - p.lanes<W>(p.t_from);
   return fluctuation_from(f.turbulence.local(y), p.lanes<W>(p.w) + dt * rw, p.lanes<W>(p.c) + dt * rc, rw, rc, v);
 }
-template <int W>
-[[gnu::always_inline]] inline Lane<W> streamwise(const TurbulentFlow& f, const Lane<W>& y, const Lane<W>& uhat) {
-  return f.mean.velocity(y) + f.turbulence.sigma_u_at(y) * uhat;
+// The streamwise fluid velocity at the heights ya and yb (the lift's top and bottom) for the normalised streamwise
+// fluctuation uhat (u' = sigma_u uhat): the log law's two logs at once (one division in lanes).
+template <class T>
+[[gnu::always_inline]] inline void streamwise_pair(const LogLawFlow& f, const T& ya, const T& yb, const T&, T& ua, T& ub) {
+  f.velocity_pair(ya, yb, ua, ub);
+}
+template <class T>
+[[gnu::always_inline]] inline void streamwise_pair(const TurbulentFlow& f, const T& ya, const T& yb, const T& uhat, T& ua,
+                                                   T& ub) {
+  T sa, sb;
+  f.mean.velocity_pair(ya, yb, ua, ub);
+  f.turbulence.sigma_u_pair(ya, yb, sa, sb);
+  ua = ua + sa * uhat;
+  ub = ub + sb * uhat;
 }
 
 // A hop starts on a path whose next sample lies ahead (a path left exactly at a sample time moves on).

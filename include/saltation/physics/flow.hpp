@@ -26,14 +26,30 @@ struct LogLawFlow {
 
   template <class T>
   [[gnu::always_inline]] T velocity(const T& y) const {
-    const T z = lane_max(lane_min(y, T(top)) + zero_plane, T(0.0));
-    return scale * (rhs_log(z + z0) - (std::is_same_v<T, double> ? ln_z0 : ln_z0_lanes));
+    return scale * (rhs_log(log_argument(y)) - ln_z0_of<T>());
+  }
+  // velocity at ya and yb (the lift's top and bottom) with rhs_log_pair: one division for both in lanes, where u
+  // at z = 0 is then zero only to round-off.
+  template <class T>
+  [[gnu::always_inline]] void velocity_pair(const T& ya, const T& yb, T& ua, T& ub) const {
+    T la, lb;
+    rhs_log_pair(log_argument(ya), log_argument(yb), la, lb);
+    ua = scale * (la - ln_z0_of<T>());
+    ub = scale * (lb - ln_z0_of<T>());
   }
   template <class T>
   [[gnu::always_inline]] T gradient(const T& y) const {  // du/dy
     const T z = y + zero_plane;
     return select(z > 0.0 && y < top, scale / (z + z0), T(0.0));
   }
+
+ private:
+  template <class T>
+  [[gnu::always_inline]] T log_argument(const T& y) const {  // z + z0, z clamped to [0, H + d]
+    return lane_max(lane_min(y, T(top)) + zero_plane, T(0.0)) + z0;
+  }
+  template <class T>
+  [[gnu::always_inline]] double ln_z0_of() const { return std::is_same_v<T, double> ? ln_z0 : ln_z0_lanes; }
 };
 
 struct UniformFlow {

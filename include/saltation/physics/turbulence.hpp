@@ -47,9 +47,16 @@ struct OpenChannelTurbulence {
   double height(double y) const { return std::max(y + zero_plane, 1e-3); }
   double xi(double y) const { return xi_at(y); }  // z / (H + d), in (0, 1]
   double sigma_u(double y) const { return sigma_u_at(y); }
-  // sigma_u = intensity_u u* e^-xi for double or Lane<W> (the lanes' lift evaluates it per lane at once).
+  // sigma_u = intensity_u u* e^-xi for double or Lane<W>.
   template <class T>
   [[gnu::always_inline]] T sigma_u_at(const T& y) const { return intensity_u * shear * rhs_exp(-decay * xi_at(y)); }
+  // sigma_u at ya and yb (the lift's top and bottom): rhs_exp_pair, one division for both in lanes.
+  template <class T>
+  [[gnu::always_inline]] void sigma_u_pair(const T& ya, const T& yb, T& sa, T& sb) const {
+    rhs_exp_pair(T(-decay * xi_at(ya)), T(-decay * xi_at(yb)), sa, sb);
+    sa = intensity_u * shear * sa;
+    sb = intensity_u * shear * sb;
+  }
   // xi(y) for double or Lane<W>.
   template <class T>
   [[gnu::always_inline]] T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) / (top + zero_plane), T(1.0)); }

@@ -31,11 +31,30 @@ struct StandardDrag : DragTerm<DragLaw::Standard> {
   template <class P, class T>
   [[gnu::always_inline]] void add(const P& p, T& ax, T& ay) const {
     using std::sqrt;
-    const T mag = sqrt(p.urx * p.urx + p.ury * p.ury);
-    const T lre = rhs_log(reynolds * mag);
-    const T c = stokes * (1.0 + 0.15 * rhs_exp(0.687 * lre)) + 0.315 * mag / (1.0 + 42500.0 * rhs_exp(-1.16 * lre));
+    const T mag2 = p.urx * p.urx + p.ury * p.ury;
+    const T c = coefficient(sqrt(mag2), mag2);
     ax += c * p.urx;
     ay += c * p.ury;
+  }
+
+ private:
+  // stokes (1 + 0.15 Re^0.687) + 0.315 |u_r| / (1 + 42500 Re^-1.16), Re = reynolds |u_r|.
+  [[gnu::always_inline]] double coefficient(double mag, double) const {
+    const double lre = rhs_log(reynolds * mag);
+    return stokes * (1.0 + 0.15 * rhs_exp(0.687 * lre)) + 0.315 * mag / (1.0 + 42500.0 * rhs_exp(-1.16 * lre));
+  }
+  // The same over one denominator: the exps' rationals (e^x = (d + 2p) / d 2^n, exp_parts) and the fraction share
+  // one division, not three; ln Re = ln(reynolds^2 |u_r|^2) / 2 waits for no square root. Re^-1.16 is capped at
+  // e^600 (Re < 1e-225, where the term is 1e-266 |u_r| of the first), so that the products stay finite.
+  template <int W>
+  [[gnu::always_inline]] Lane<W> coefficient(const Lane<W>& mag, const Lane<W>& mag2) const {
+    const Lane<W> lre = 0.5 * rhs_log((reynolds * reynolds) * mag2);
+    Lane<W> pa, da, sa, pb, db, sb;
+    exp_parts(Lane<W>(0.687 * lre), pa, da, sa);
+    exp_parts(lane_min(-1.16 * lre, Lane<W>(600.0)), pb, db, sb);
+    const Lane<W> first = da + 0.15 * ((da + 2.0 * pa) * sa);    // da (1 + 0.15 Re^0.687)
+    const Lane<W> second = db + 42500.0 * ((db + 2.0 * pb) * sb);  // db (1 + 42500 Re^-1.16)
+    return (stokes * first * second + 0.315 * mag * da * db) / (da * second);
   }
 };
 

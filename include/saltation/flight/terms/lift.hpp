@@ -19,8 +19,10 @@ struct WibergSmithLift : Memoryless {
   explicit WibergSmithLift(const Params& p) : lift(p.lift) {}
   template <class P, class T>
   [[gnu::always_inline]] void add(const P& p, T&, T& ay) const {
-    const T top = streamwise(p.flow, p.y + 0.5, p.uhat) - p.u;
-    const T bottom = streamwise(p.flow, p.y - 0.5, p.uhat) - p.u;
+    T top, bottom;
+    streamwise_pair(p.flow, T(p.y + 0.5), T(p.y - 0.5), p.uhat, top, bottom);
+    top = top - p.u;
+    bottom = bottom - p.u;
     ay += lift * (top * top - bottom * bottom);
   }
 };
