@@ -554,7 +554,7 @@ TEST_CASE("sub-models: the lanes' lift profile (two logs, one division) is the s
           "[flight][forces][lanes]") {
   const Scene scene = testing::sand_log_law();
   const flight::FlightSetup m = flight::make_flight_setup(scene);
-  const LogLawFlow flow = flight::make_log_law(scene, m.U);
+  const LogLawFlow flow = make_log_law(scene, m.U);
   const double heights[8] = {-flow.zero_plane - 2.0, -flow.zero_plane, -0.3, 0.0, 0.5, 3.0, flow.top, flow.top + 5.0};
   Lane<8> ya, yb, ua, ub;
   for (int j = 0; j < 8; ++j) ya[j] = heights[j] + 0.5, yb[j] = heights[j] - 0.5;
