@@ -40,15 +40,18 @@ Outcome outcome_of(FlightStatus status) {
   return Outcome::StepFailure;
 }
 
-void measure(Hop& hop, const Scene& scene) {
+// `takeoff` = takeoff_angle(f.takeoff_velocity), radians, known to the caller (the previous rebound's).
+void measure(Hop& hop, const Scene& scene, double takeoff) {
   const double D = scene.sediment.diameter, u_star = scene.flow.shear_velocity;
   const Flight& f = hop.flight;
   auto& v = hop.values;
   v[static_cast<int>(Quantity::Length)] = f.length / D;
   v[static_cast<int>(Quantity::Height)] = f.height / D;
   v[static_cast<int>(Quantity::Duration)] = f.duration;
-  v[static_cast<int>(Quantity::TakeoffAngle)] = std::atan2(f.takeoff_velocity.y(), f.takeoff_velocity.x()) * degrees_per_radian;
-  v[static_cast<int>(Quantity::IncidenceAngle)] = incidence_angle(f.impact_velocity) * degrees_per_radian;
+  v[static_cast<int>(Quantity::TakeoffAngle)] = takeoff * degrees_per_radian;
+  const bool splashed = f.status == FlightStatus::Landed;  // splash computed Theta_in
+  v[static_cast<int>(Quantity::IncidenceAngle)] =
+      (splashed ? hop.rebound.incidence : incidence_angle(f.impact_velocity)) * degrees_per_radian;
   v[static_cast<int>(Quantity::CollisionAngle)] = hop.rebound.alpha * degrees_per_radian;
   v[static_cast<int>(Quantity::Velocity)] = f.mean_velocity / u_star;
   v[static_cast<int>(Quantity::HeightCentre)] = f.height / D + 0.5;  // the centre is D/2 above the lowest point
@@ -303,19 +306,24 @@ class GrainWalk {
     hop.flight = flight;
     hop.outcome = outcome_of(hop.flight.status);
     ended_ = hop.outcome != Outcome::Rebound;
+    // The previous rebound's Theta_out when this flight started from it (the same atan2), else computed.
+    const double takeoff =
+        takeoff_angle_ && flight.takeoff_velocity == v_ ? *takeoff_angle_ : takeoff_angle(flight.takeoff_velocity);
+    takeoff_angle_.reset();
     if (hop.flight.status == FlightStatus::Landed) {
       hop.rebound = splash(hop.flight.impact_velocity, hop.flight.contact_alpha, scene_.bed.law, engine_);
       start_ = hop.rebound.continues ? StartKind::Rebound : StartKind::Entrainment;
       place_ = hop.rebound.continues ? hop.flight.end : BedPlace{0.5, hop.flight.end.phase};  // a deposit: the plane
       if (hop.rebound.continues) {
         v_ = hop.rebound.velocity;
+        takeoff_angle_ = hop.rebound.takeoff_angle;
       } else {
         hop.outcome = Outcome::Deposition;
         if (scene_.bed.on_failure == FailurePolicy::Reentrain && i_ < hops_) v_ = rest(hop, entrainment_, fluid_, engine_);
         ended_ = !hop.reentrained;
       }
     }
-    measure(hop, scene_);
+    measure(hop, scene_, takeoff);
     return hop;
   }
 
@@ -325,6 +333,7 @@ class GrainWalk {
   Engine& engine_;
   FluidPath fluid_;
   Vec2 v_;
+  std::optional<double> takeoff_angle_;  // takeoff_angle(v_) when known
   std::uint64_t hops_, i_ = 0;
   BedPlace place_;
   StartKind start_ = StartKind::Entrainment;

@@ -15,18 +15,6 @@ Histogram::Histogram(double lo, double hi, std::uint32_t bins)
                      " max=" + std::to_string(hi) + " bins=" + std::to_string(bins));
 }
 
-void Histogram::fill(double x) {
-  if (x < lo_) {
-    ++underflow_;
-  } else if (x < hi_) {
-    // Rounding can put x just below hi into bin `bins`; clamp it back.
-    const auto bin = static_cast<std::size_t>((x - lo_) * scale_);
-    ++counts_[bin < counts_.size() ? bin : counts_.size() - 1];
-  } else {
-    ++overflow_;  // also NaN
-  }
-}
-
 void Histogram::merge(const Histogram& other) {
   if (other.counts_.size() != counts_.size() || other.lo_ != lo_ || other.hi_ != hi_)
     throw std::logic_error("Histogram::merge: different binning");
@@ -51,13 +39,6 @@ std::uint64_t Histogram::total() const {
   std::uint64_t t = underflow_ + overflow_;
   for (auto c : counts_) t += c;
   return t;
-}
-
-void Moments::add(double x) {
-  ++n;
-  const double d = x - mean;
-  mean += d / static_cast<double>(n);
-  m2 += d * (x - mean);
 }
 
 void Moments::merge(const Moments& other) {

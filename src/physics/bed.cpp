@@ -111,13 +111,15 @@ double impact_restitution(const BedLaw& bed, double normal_speed) {
 }
 
 Rebound rebound(const Vec2& impact_velocity, double alpha, const BedLaw& bed, Evaluation evaluation) {
-  // Eq 11's n points from the grain (1) to the bed sphere (2): the angle alpha + pi.
+  // Eq 11's n points from the grain (1) to the bed sphere (2): the angle alpha + pi, n = -contact_normal(alpha)
+  // (one sincos; equal to contact_normal(alpha + pi) but for the rounding of alpha + pi).
   // The paper law is unchanged by flipping n and t together, so alpha's sense is immaterial.
   const double m1 = 1.0;
+  const Vec2 n = contact_normal(alpha);
   ContactLaw contact = bed.contact;
-  contact.restitution = impact_restitution(bed, std::abs(contact_normal(alpha).dot(impact_velocity)));
+  contact.restitution = impact_restitution(bed, std::abs(n.dot(impact_velocity)));
   const CollisionOutcome c =
-      collide(impact_velocity, Vec2::Zero(), m1, bed.mass_ratio * m1, alpha + pi, contact, evaluation);
+      collide_along(impact_velocity, Vec2::Zero(), m1, bed.mass_ratio * m1, Vec2(-n), contact, evaluation);
   Rebound r;
   r.velocity = c.v1;
   r.alpha = alpha;
@@ -142,20 +144,29 @@ double sample_landing_alpha(double incidence, Engine& engine) {
   return std::clamp(pi - std::asin(std::clamp(s, -1.0, 1.0)) - incidence, range.lo, range.hi);
 }
 
-Rebound splash(const Vec2& impact_velocity, const BedLaw& bed, Engine& engine) {
-  const double incidence = incidence_angle(impact_velocity);
-  if (bed.angle_pdf == CollisionAnglePdf::LandingPosition)
-    return rebound(impact_velocity, sample_landing_alpha(incidence, engine), bed);
+namespace {
+double splash_alpha(double incidence, const BedLaw& bed, Engine& engine) {
+  if (bed.angle_pdf == CollisionAnglePdf::LandingPosition) return sample_landing_alpha(incidence, engine);
   const AngleRange range = admissible_range(incidence);
   // Boost's uniform_real never returns for lo == hi (a grazing impact): the range is then one angle.
-  if (!(range.hi > range.lo)) return rebound(impact_velocity, range.lo, bed);
-  boost::random::uniform_real_distribution<double> uniform(range.lo, range.hi);
-  return rebound(impact_velocity, uniform(engine), bed);
+  if (!(range.hi > range.lo)) return range.lo;
+  return boost::random::uniform_real_distribution<double>(range.lo, range.hi)(engine);
+}
+}  // namespace
+
+Rebound splash(const Vec2& impact_velocity, const BedLaw& bed, Engine& engine) {
+  const double incidence = incidence_angle(impact_velocity);
+  Rebound r = rebound(impact_velocity, splash_alpha(incidence, bed, engine), bed);
+  r.incidence = incidence;
+  return r;
 }
 
 Rebound splash(const Vec2& impact_velocity, const std::optional<double>& contact_alpha, const BedLaw& bed,
                Engine& engine) {
-  return contact_alpha ? rebound(impact_velocity, *contact_alpha, bed) : splash(impact_velocity, bed, engine);
+  if (!contact_alpha) return splash(impact_velocity, bed, engine);
+  Rebound r = rebound(impact_velocity, *contact_alpha, bed);
+  r.incidence = incidence_angle(impact_velocity);
+  return r;
 }
 
 }  // namespace saltation

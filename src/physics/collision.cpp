@@ -65,7 +65,10 @@ Vec2 paper_tangent(double alpha) { return Vec2(-std::sin(alpha), std::cos(alpha)
 
 Impulse impulse_formula(const Vec2& v1, const Vec2& v2, double m1, double m2, double alpha,
                         const ContactLaw& contact) {
-  const Vec2 n = contact_normal(alpha);
+  return impulse_along(v1, v2, m1, m2, contact_normal(alpha), contact);
+}
+
+Impulse impulse_along(const Vec2& v1, const Vec2& v2, double m1, double m2, const Vec2& n, const ContactLaw& contact) {
   const Vec2 V0 = v1 - v2;
   const double mu = reduced_mass(m1, m2);
   const double nV = n.dot(V0);
@@ -73,7 +76,7 @@ Impulse impulse_formula(const Vec2& v1, const Vec2& v2, double m1, double m2, do
   Impulse J;
   J.normal = Jn * n;
   if (contact.law == FrictionLaw::Paper) {
-    J.total = J.normal + contact.friction * Jn * paper_tangent(alpha);  // eqs 8, 11
+    J.total = J.normal + contact.friction * Jn * rotate90(n);  // eqs 8, 11: rotate90(n) is paper_tangent(alpha)
   } else {
     const Vec2 Vt = V0 - nV * n;
     const double speed_t = Vt.norm();
@@ -96,10 +99,15 @@ CollisionOutcome apply_impulse(const Vec2& v1, const Vec2& v2, double m1, double
 
 CollisionOutcome collide(const Vec2& v1, const Vec2& v2, double m1, double m2, double alpha,
                          const ContactLaw& contact, Evaluation evaluation) {
-  const bool approaching = contact_normal(alpha).dot(v1 - v2) > 0.0;
+  return collide_along(v1, v2, m1, m2, contact_normal(alpha), contact, evaluation);
+}
+
+CollisionOutcome collide_along(const Vec2& v1, const Vec2& v2, double m1, double m2, const Vec2& n,
+                               const ContactLaw& contact, Evaluation evaluation) {
+  const bool approaching = n.dot(v1 - v2) > 0.0;
   if (!approaching && evaluation == Evaluation::Physical)
     return apply_impulse(v1, v2, m1, m2, Impulse{Vec2::Zero(), Vec2::Zero()}, false);
-  return apply_impulse(v1, v2, m1, m2, impulse_formula(v1, v2, m1, m2, alpha, contact), approaching);
+  return apply_impulse(v1, v2, m1, m2, impulse_along(v1, v2, m1, m2, n, contact), approaching);
 }
 
 Vec2 mean_impulse_literal(const Vec2& v1, const Vec2& v2, double m1, double m2, const ContactLaw& contact) {

@@ -26,13 +26,20 @@ Frozen frozen_at(const OpenChannelTurbulence& t, double y) {
 
 FluidSample advance_frozen(const Frozen& f, const FluidSample& s, double dt, Engine& engine) {
   const double tl = f.tl;
-  const double a = std::exp(-dt / tl), noise = std::sqrt(-std::expm1(-2.0 * dt / tl));
+  const OuFactors k = ou_factors(dt / tl);
   FluidSample out;
-  out.w = a * s.w - std::expm1(-dt / tl) * tl * f.dsigma_v_dy + noise * standard_normal(engine);
-  out.c = a * s.c + noise * standard_normal(engine);
+  out.w = k.a * s.w - k.m * tl * f.dsigma_v_dy + k.noise * standard_normal(engine);
+  out.c = k.a * s.c + k.noise * standard_normal(engine);
   return out;
 }
 }  // namespace
+
+OuFactors ou_factors(double x) {
+  // One expm1 for all three: e^-x = 1 + m and 1 - e^-2x = -m (2 + m), without cancellation since m is in (-1, 0].
+  // a = 1 + m is exact to an ulp of 1: relative for x <= 1/2 (a path's dt <= T_L / 2), where a >= 0.6.
+  const double m = std::expm1(-x);
+  return {1.0 + m, m, std::sqrt(-m * (2.0 + m))};
+}
 
 double OpenChannelTurbulence::sigma_v(double y) const { return local(y).sigma_v; }
 
@@ -75,11 +82,6 @@ FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double
 FluidSample FluidPath::at(double t) const {
   const double f = t_to > t_from ? (t - t_from) / (t_to - t_from) : 0.0;
   return {from.w + f * (to.w - from.w), from.c + f * (to.c - from.c)};
-}
-
-FluidSample FluidPath::rate() const {
-  const double span = t_to - t_from;
-  return span > 0.0 ? FluidSample{(to.w - from.w) / span, (to.c - from.c) / span} : FluidSample{};
 }
 
 void FluidPath::next(const OpenChannelTurbulence& t, double y, Engine& engine) {

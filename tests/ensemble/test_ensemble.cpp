@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "saltation/config/quantities.hpp"
+#include "saltation/core/constants.hpp"
 #include "saltation/core/errors.hpp"
 #include "saltation/physics/bed.hpp"
 #include "saltation/ensemble/ensemble.hpp"
@@ -223,6 +224,21 @@ TEST_CASE("each hop's record is consistent with its flight and splash", "[ensemb
       CHECK(hops[k + 1].values[static_cast<int>(Quantity::TakeoffAngle)] ==
             Approx(std::atan2(expected.y(), expected.x()) * kDeg));
     }
+  }
+}
+
+TEST_CASE("a hop's takeoff and incidence angles are the atan2 of its velocities, bit for bit", "[ensemble]") {
+  // They are taken from the previous rebound and the splash (not recomputed): the same atan2 of the same vectors.
+  const Scene scene = small_scene({"bed.entrainment=\"fixed\""});
+  const SaltationModel model(scene);
+  Engine engine = make_stream(scene.ensemble.seed, 3);
+  std::vector<Hop> hops;
+  follow_grain(model, initial_takeoff_velocity(scene), 40, engine, [&](const Hop& h) { hops.push_back(h); });
+  for (const Hop& h : hops) {
+    const Vec2 v0 = h.flight.takeoff_velocity, v1 = h.flight.impact_velocity;
+    CHECK(h.values[static_cast<int>(Quantity::TakeoffAngle)] == std::atan2(v0.y(), v0.x()) * degrees_per_radian);
+    if (h.flight.status == FlightStatus::Landed)
+      CHECK(h.values[static_cast<int>(Quantity::IncidenceAngle)] == std::atan2(-v1.y(), v1.x()) * degrees_per_radian);
   }
 }
 

@@ -256,3 +256,31 @@ TEST_CASE("stokes restitution: the rebound uses e of the normal impact speed", "
     CHECK(vn_out == Approx(impact_restitution(b, vn) * vn).epsilon(1e-12));
   }
 }
+
+TEST_CASE("rebound with n = -contact_normal(alpha) equals the collision at alpha + pi to round-off", "[bed]") {
+  // The rebound takes one sincos for the normal; the formula it replaced evaluated collide at alpha + pi.
+  for (const FrictionLaw friction : {FrictionLaw::Paper, FrictionLaw::Coulomb}) {
+    const BedLaw bed = law(0.75, 0.3, friction, 500.0);
+    for (const double theta : {1e-6, 0.5, 2.0, 10.0, 30.0, 60.0, 89.9, 90.0, 120.0, 179.0}) {
+      const AngleRange range = admissible_range(theta * deg);
+      for (int i = 1; i < 20; ++i) {  // inside the range: at its ends n.v may vanish, approaching is round-off
+        const double alpha = range.lo + (range.hi - range.lo) * i / 20.0;
+        const Vec2 v = 3.0 * impact(theta);
+        const CollisionOutcome old = collide(v, Vec2::Zero(), 1.0, 500.0, alpha + pi, bed.contact);
+        const Rebound r = rebound(v, alpha, bed);
+        CHECK(r.approaching == old.approaching);
+        CHECK((r.velocity - old.v1).norm() <= 1e-14 * v.norm());
+      }
+    }
+  }
+}
+
+TEST_CASE("splash: the rebound carries the incidence angle it drew alpha for", "[bed][splash]") {
+  Engine engine = make_stream(4, 0);
+  for (const double theta : {0.5, 10.0, 45.0, 100.0}) {
+    const Vec2 v = 2.0 * impact(theta);
+    CHECK(splash(v, law(0.75, 0.1), engine).incidence == incidence_angle(v));
+    CHECK(splash(v, 2.0, law(0.75, 0.1), engine).incidence == incidence_angle(v));
+    CHECK(std::isnan(rebound(v, 1.5, law(0.75, 0.1)).incidence));
+  }
+}

@@ -458,3 +458,19 @@ TEST_CASE("approach_weighted_alpha: KS against the density max(n.V0, 0) on [0, p
   for (double u : {0.0, 0.1, 0.5, 0.9, 1.0})
     CHECK(approach_weighted_alpha(Vec2(0, 3), u) == Approx(std::acos(1.0 - 2.0 * u)).margin(1e-12));
 }
+
+TEST_CASE("collide_along the normal of alpha is collide at alpha, bit for bit", "[collision]") {
+  for (const FrictionLaw friction : {FrictionLaw::Paper, FrictionLaw::Coulomb}) {
+    const ContactLaw contact{0.6, 0.4, friction};
+    for (double alpha = -3.0; alpha <= 6.5; alpha += 0.37) {
+      const Vec2 v1(1.3, -0.7), v2(-0.2, 0.4);
+      const CollisionOutcome a = collide(v1, v2, 1.0, 3.0, alpha, contact, Evaluation::Literal);
+      const CollisionOutcome b = collide_along(v1, v2, 1.0, 3.0, contact_normal(alpha), contact, Evaluation::Literal);
+      CHECK(a.v1 == b.v1);
+      CHECK(a.v2 == b.v2);
+      CHECK(a.approaching == b.approaching);
+      CHECK(impulse_along(v1, v2, 1.0, 3.0, contact_normal(alpha), contact).total ==
+            impulse_formula(v1, v2, 1.0, 3.0, alpha, contact).total);
+    }
+  }
+}

@@ -183,3 +183,18 @@ TEST_CASE("turbulence: a fluid path is continuous across its sample times and ad
   p.shift(0.25 * before);
   CHECK(p.t_to == Approx(0.75 * before));
 }
+
+TEST_CASE("turbulence: ou_factors from one expm1 equal exp(-x), expm1(-x) and sqrt(-expm1(-2x)) to round-off",
+          "[turbulence]") {
+  // x = dt / T_L is at most 1/2 in a path (dt <= T_L / 2); the sweep goes beyond, down to 1e-300.
+  for (double x = 1e-300; x < 40.0; x *= 1.37) {
+    const OuFactors k = ou_factors(x);
+    CHECK(k.m == std::expm1(-x));
+    // a = 1 + m is exact to 1 ulp of 1 (absolute): relative to a for x <= 1/2, where a >= 0.6.
+    if (x <= 0.5) CHECK(k.a == Approx(std::exp(-x)).epsilon(4e-16));
+    CHECK(k.a == Approx(std::exp(-x)).margin(2.3e-16));
+    CHECK(k.noise == Approx(std::sqrt(-std::expm1(-2.0 * x))).epsilon(4e-16));
+  }
+  const OuFactors half = ou_factors(0.5);
+  CHECK(half.noise == Approx(std::sqrt(1.0 - std::exp(-1.0))).epsilon(4e-16));
+}

@@ -2,6 +2,7 @@
 // Fixed-bin histograms with integer counts and streaming moments for the ensemble's hop statistics.
 // Both merge exactly: counts are integers, and moments are combined in an order the caller fixes,
 // so results do not depend on how work was split between threads.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,6 +52,26 @@ struct Moments {
   double variance() const;  // sample variance (n - 1), NaN for n < 2
   double std() const;
 };
+
+// fill and add run for every recorded value of every hop: inline.
+inline void Histogram::fill(double x) {
+  if (x < lo_) {
+    ++underflow_;
+  } else if (x < hi_) {
+    // Rounding can put x just below hi into bin `bins`; clamp it back.
+    const auto bin = static_cast<std::size_t>((x - lo_) * scale_);
+    ++counts_[bin < counts_.size() ? bin : counts_.size() - 1];
+  } else {
+    ++overflow_;  // also NaN
+  }
+}
+
+inline void Moments::add(double x) {
+  ++n;
+  const double d = x - mean;
+  mean += d / static_cast<double>(n);
+  m2 += d * (x - mean);
+}
 
 // Standard error of the pooled mean from batch moments (the batches must be independent):
 // the ratio estimator sqrt(B/(B-1) * sum_b n_b^2 (m_b - m)^2) / N over the B batches with n_b > 0,

@@ -5,6 +5,7 @@
 // centre to the grain's centre at contact; the incidence angle Theta_in is the angle of the
 // impact velocity below the horizontal, in (0, pi) (> pi/2 when the grain moves upstream).
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -88,6 +89,8 @@ struct Rebound {
   double takeoff_angle;  // Theta_out = atan2(v_y, v_x), radians
   bool approaching;      // false: the grain does not move into the sphere at alpha
   bool continues;        // v_x > 0, v_y > 0 and |v| > entrainment limit (section 4.3)
+  // Theta_in = incidence_angle(impact velocity), radians: set by splash (which needs it), NaN from rebound.
+  double incidence = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Eq 11 with v2 = 0 at collision angle alpha. Physical evaluation leaves a grain that does not

@@ -47,6 +47,9 @@ struct Impulse {
 Impulse impulse_formula(const Vec2& v1, const Vec2& v2, double m1, double m2, double alpha,
                         const ContactLaw& contact);
 
+// The same along a given unit normal n = contact_normal(alpha) (one sincos for a caller that has n at hand).
+Impulse impulse_along(const Vec2& v1, const Vec2& v2, double m1, double m2, const Vec2& n, const ContactLaw& contact);
+
 struct CollisionOutcome {
   Impulse impulse;   // zero when the pair does not approach (physical evaluation)
   Vec2 v1, v2;       // post-collision velocities (eq 3)
@@ -62,6 +65,10 @@ enum class Evaluation {
 // A collision at angle alpha; m2 may be +infinity.
 CollisionOutcome collide(const Vec2& v1, const Vec2& v2, double m1, double m2, double alpha,
                          const ContactLaw& contact, Evaluation evaluation = Evaluation::Physical);
+
+// The same along a given unit normal n = contact_normal(alpha).
+CollisionOutcome collide_along(const Vec2& v1, const Vec2& v2, double m1, double m2, const Vec2& n,
+                               const ContactLaw& contact, Evaluation evaluation = Evaluation::Physical);
 
 // Velocities after applying impulse J (on particle 1) to the pair; m2 may be infinite.
 CollisionOutcome apply_impulse(const Vec2& v1, const Vec2& v2, double m1, double m2,

@@ -91,6 +91,13 @@ FluidSample stationary_sample(Engine& engine);
 //   w' = a w + (1 - a) T_L dsigma_v/dy + sqrt(1 - a^2) N1,  c' = a c + sqrt(1 - a^2) N2,  a = exp(-dt / T_L).
 FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double y, double dt, Engine& engine);
 
+// The Ornstein-Uhlenbeck factors over dt = x T_L: a = e^-x, m = e^-x - 1 (so that (1 - a) = -m) and
+// noise = sqrt(1 - a^2), from one expm1.
+struct OuFactors {
+  double a, m, noise;
+};
+OuFactors ou_factors(double x);
+
 // The fluid seen along a path: samples `from` at time t_from and `to` at t_to, interpolated linearly between.
 // Times are relative to the current hop's start; carried from hop to hop (and through a rest) by shift().
 struct FluidPath {
@@ -99,7 +106,10 @@ struct FluidPath {
 
   // Interpolated normalised state at t in [t_from, t_to], and its (constant) rate of change.
   FluidSample at(double t) const;
-  FluidSample rate() const;
+  FluidSample rate() const {  // inline: the lanes take it three times per sample
+    const double span = t_to - t_from;
+    return span > 0.0 ? FluidSample{(to.w - from.w) / span, (to.c - from.c) / span} : FluidSample{};
+  }
   // The next interval: `to` becomes `from`, a new `to` is drawn at the position y reached at t_to.
   void next(const OpenChannelTurbulence& t, double y, Engine& engine);
   // Re-bases times on a new origin t0 (the end of a hop becomes the start of the next).
