@@ -80,6 +80,7 @@ FlightSetup make_flight_setup(const Scene& scene) {
   m.mean_free_time = scene_mean_free_time(scene) / m.T;
   m.bed_contact = scene.bed.law.angle_pdf == CollisionAnglePdf::LandingPosition;
   m.params = scaled_params(m);
+  m.takeoff_rtol_scale = std::pow(scene.integrator.rtol / 1e-4, 0.2);
   return m;
 }
 

@@ -1,6 +1,7 @@
-// The events' root finder (flight/loop.hpp `locate`) against closed forms, at the ends of its bracket, at
-// multiple roots and without a root; and the impact time and apex height of flights (scalar and lane
-// steppers) against Boost's toms748 on the same dense output.
+// The events' root finders (flight/loop.hpp `locate`, numerics/polynomial.hpp `polynomial_root`) against closed
+// forms, at the ends of their bracket, at multiple roots and without a root; and the impact time and apex height
+// of flights (scalar and lane steppers, exact paths with and without dense_poly) against Boost's toms748 on the
+// same dense output.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -13,6 +14,7 @@
 #include "saltation/numerics/integrator.hpp"
 #include "saltation/numerics/lane_stepper.hpp"
 #include "saltation/flight/lanes.hpp"
+#include "saltation/numerics/polynomial.hpp"
 
 using namespace saltation;
 
@@ -30,6 +32,16 @@ struct ParabolaStep {
   std::array<double, 4> previous_state() const { return at(t0); }
   std::array<double, 4> at(double t) const { return {t, dense(t, 1), 1.0, dense(t, 3)}; }
   double landing() const { return (v0 + std::sqrt(v0 * v0 + 2.0 * a * (y0 - 0.5))) / a; }  // y = 1/2
+};
+
+// The same path with its dense output as polynomials in theta = (t - t0) / (t1 - t0), as the steppers give it.
+struct ParabolaPoly : ParabolaStep {
+  Polynomial<2> dense_poly(std::size_t i) const {
+    const double h = t1 - t0;
+    if (i == 1) return {{dense(t0, 1), h * dense(t0, 3), -0.5 * a * h * h}};
+    if (i == 3) return {{dense(t0, 3), -a * h, 0.0}};
+    return {{dense(t0, i), i == 0 ? h : 0.0, 0.0}};
+  }
 };
 
 // locate(g) on [lo, hi], counting the evaluations.
@@ -134,7 +146,9 @@ TEST_CASE("events: locate at multiple roots, a jump, and a bracket of a few ulps
   }
 }
 
-TEST_CASE("events: the parabola's impact and apex, and no event where there is no root", "[flight][events]") {
+TEMPLATE_TEST_CASE("events: the parabola's impact and apex, and no event where there is no root", "[flight][events]",
+                   ParabolaStep, ParabolaPoly) {
+  using ParabolaStep = TestType;
   const ParabolaStep rise{0.0, 1.0, 0.5, 2.0, 1.0};  // apex at t = 2, y = 2.5; lands at t = 4
   flight::ApexObserver apex{0.5};
   apex.observe(rise, 0.0, 1.0);  // rising only: its end
@@ -211,4 +225,142 @@ TEST_CASE("events: lane flights' impacts agree with toms748 on each lane's dense
     }
   }
   CHECK(landed == W);
+}
+
+namespace {
+// A quartic from its roots, sum_k c_k x^k = s (x - r0)(x - r1)(x - r2)(x - r3), counting its evaluations.
+struct CountedQuartic {
+  Polynomial<4> p;
+  mutable int evaluations = 0;
+  explicit CountedQuartic(const Polynomial<4>& q) : p(q) {}
+  CountedQuartic(double s, std::array<double, 4> r) {
+    p.c = {s, 0.0, 0.0, 0.0, 0.0};
+    for (const double root : r)
+      for (std::size_t k = 4; k-- > 0;) {  // multiply by (x - root)
+        p.c[k + 1] += p.c[k];
+        p.c[k] *= -root;
+      }
+  }
+  void eval(double x, double& v, double& d1, double& d2, double& d3) const {
+    ++evaluations;
+    p.eval(x, v, d1, d2, d3);
+  }
+  double root(double a, double b) const { return polynomial_root(*this, a, b, p(a), p(b)); }
+};
+constexpr double kThetaTol = 5e-13;  // polynomial_root's tolerance on [0, 1]
+}  // namespace
+
+TEST_CASE("events: polynomial_root finds a quartic's simple root in a few evaluations", "[flight][events]") {
+  for (const double r : {0.3, 0.01, 0.77, 0.999}) {
+    const CountedQuartic q(-2.0, {r, -1.0, 2.0, 5.0});
+    const double x = q.root(0.0, 1.0);
+    INFO("root " << r);
+    CHECK(std::abs(x - r) <= 0.25 * kThetaTol);
+    CHECK(q.evaluations <= 3);
+  }
+  // Derivatives (Estrin's scheme) against the closed form of (x - 0.3)(x + 1)(x - 2)(x - 5) at 0.6.
+  double v, d1, d2, d3;
+  CountedQuartic(1.0, {0.3, -1.0, 2.0, 5.0}).p.eval(0.6, v, d1, d2, d3);
+  CHECK(v == Approx(0.3 * 1.6 * -1.4 * -4.4).epsilon(1e-14));
+  CHECK(d1 == Approx(1.6 * -1.4 * -4.4 + 0.3 * -1.4 * -4.4 + 0.3 * 1.6 * -4.4 + 0.3 * 1.6 * -1.4).epsilon(1e-14));
+  CHECK(d2 == Approx(2.0 * (0.3 * 1.6 + 0.3 * -1.4 + 0.3 * -4.4 + 1.6 * -1.4 + 1.6 * -4.4 + -1.4 * -4.4)).epsilon(1e-14));
+  CHECK(d3 == Approx(6.0 * (0.3 + 1.6 - 1.4 - 4.4)).epsilon(1e-14));
+  // Horner's scheme (other degrees) on x times that quartic, by the product rule.
+  Polynomial<5> x_times;
+  const Polynomial<4> q = CountedQuartic(1.0, {0.3, -1.0, 2.0, 5.0}).p;
+  for (std::size_t k = 0; k <= 4; ++k) x_times.c[k + 1] = q.c[k];
+  double w, w1, w2, w3;
+  x_times.eval(0.6, w, w1, w2, w3);
+  CHECK(w == Approx(0.6 * v).epsilon(1e-14));
+  CHECK(w1 == Approx(v + 0.6 * d1).epsilon(1e-14));
+  CHECK(w2 == Approx(2.0 * d1 + 0.6 * d2).epsilon(1e-14));
+  CHECK(w3 == Approx(3.0 * d2 + 0.6 * d3).epsilon(1e-14));
+}
+
+TEST_CASE("events: polynomial_root at the ends of [0, 1] and at roots near them", "[flight][events]") {
+  SECTION("a zero at an end is returned without a search") {
+    const CountedQuartic at0(1.0, {0.0, -1.0, 2.0, 3.0}), at1(1.0, {1.0, -1.0, 2.0, 3.0});
+    CHECK(at0.root(0.0, 1.0) == 0.0);
+    CHECK(at1.root(0.0, 1.0) == 1.0);
+    CHECK(at0.evaluations + at1.evaluations == 0);
+  }
+  SECTION("roots within a few ulps of 0 and of 1") {
+    for (const double r : {1e-300, 1e-15, 1e-12, 1.0 - 1e-12, 1.0 - 1e-15, std::nextafter(1.0, 0.0)}) {
+      const CountedQuartic q(1.0, {r, -0.5, 1.5, 4.0});
+      const double x = q.root(0.0, 1.0);
+      INFO("root " << r);
+      CHECK(x >= 0.0);
+      CHECK(x <= 1.0);
+      CHECK(std::abs(x - r) <= kThetaTol);
+      CHECK(q.evaluations <= 12);
+    }
+  }
+  SECTION("a sub-bracket: a takeoff step's descent from its apex at theta 0.4") {
+    const CountedQuartic q(1.0, {0.9, -0.5, 1.5, 4.0});
+    CHECK(std::abs(q.root(0.4, 1.0) - 0.9) <= kThetaTol * 0.6);
+  }
+}
+
+TEST_CASE("events: polynomial_root at a grazing impact and multiple roots", "[flight][events]") {
+  SECTION("two roots 1e-7 apart (a grazing impact), the bracket holding the first") {
+    const CountedQuartic q(-1.0, {0.4, 0.4 + 1e-7, 3.0, -2.0});
+    const double x = q.root(0.0, 0.4 + 5e-8);
+    // The root is determined only to the round-off of p (< 1e-15) over |p'(0.4)| = 1e-7 2.6 2.4 there.
+    CHECK(std::abs(x - 0.4) <= kThetaTol + 1e-15 / 6.24e-7);
+    CHECK(q.evaluations <= 40);
+  }
+  SECTION("a double root that does not change sign, beside the simple one") {
+    const CountedQuartic q(1.0, {0.5, 0.5, 0.7, 3.0});
+    CHECK(std::abs(q.root(0.0, 1.0) - 0.7) <= kThetaTol);
+    CHECK(q.evaluations <= 120);
+  }
+  SECTION("triple and quintuple roots, evaluated without round-off, converge within tol") {
+    for (const int m : {3, 5}) {
+      int evaluations = 0;
+      const struct {
+        int m;
+        int& n;
+        void eval(double x, double& v, double& d1, double& d2, double& d3) const {  // -(x - 0.3)^m
+          ++n;
+          const double e = x - 0.3;
+          v = -std::pow(e, m);
+          d1 = -m * std::pow(e, m - 1);
+          d2 = -m * (m - 1) * std::pow(e, m - 2);
+          d3 = -m * (m - 1) * (m - 2) * std::pow(e, m - 3);
+        }
+      } p{m, evaluations};
+      INFO("multiplicity " << m);
+      CHECK(std::abs(polynomial_root(p, 0.0, 1.0, std::pow(0.3, m), -std::pow(0.7, m)) - 0.3) <= kThetaTol);
+      CHECK(evaluations <= 2 * 41 + 4);  // twice bisection's count to 1e-12
+    }
+  }
+}
+
+TEST_CASE("events: polynomial_root brackets a root within tol on random quartics", "[flight][events]") {
+  std::uint64_t state = 12345;
+  const auto uniform = [&state] {  // a fixed linear congruential sequence in [0, 1)
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  int tested = 0, evaluations = 0;
+  for (int n = 0; n < 2000; ++n) {
+    Polynomial<4> p;
+    for (double& c : p.c) c = 2.0 * uniform() - 1.0;
+    const double pa = p(0.0), pb = p(1.0);
+    if (!(pa * pb < 0.0)) continue;
+    const CountedQuartic counted(p);
+    const double x = counted.root(0.0, 1.0);
+    // p changes sign within tol of x (which root of several: any), to the round-off of p over |p'| there.
+    double v, d1, d2, d3;
+    p.eval(x, v, d1, d2, d3);
+    const double d = kThetaTol + 1e-15 / std::abs(d1);
+    INFO("quartic " << n << " root " << x << " slope " << d1);
+    CHECK(x >= 0.0);
+    CHECK(x <= 1.0);
+    CHECK(p(std::max(x - d, 0.0)) * p(std::min(x + d, 1.0)) <= 0.0);
+    ++tested;
+    evaluations += counted.evaluations;
+  }
+  REQUIRE(tested > 300);
+  CHECK(evaluations <= 4 * tested);  // ~2 per simple root (some near-double ones here); the secant in t took ~6
 }

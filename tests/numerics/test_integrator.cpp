@@ -265,3 +265,21 @@ TEST_CASE("adaptive steppers meet the tolerance on the closed form", "[numerics]
     CHECK(run(Verner<2>(rtol, rtol)) < 100 * rtol);
   }
 }
+
+TEST_CASE("dense_poly is the dense output as a polynomial in the fraction of the step", "[numerics][integrator]") {
+  const auto check = [](auto st) {
+    ClosedForm sys;
+    st.initialize(sys, ClosedForm::exact(0.0), 0.0, 0.05);
+    for (int steps = 0; steps < 3; ++steps) REQUIRE(st.step(sys) == StepStatus::Accepted);
+    const double t0 = st.previous_time(), t1 = st.current_time();
+    for (std::size_t i = 0; i < 2; ++i)
+      for (const double th : {0.0, 0.2, 0.5, 0.9}) {  // at 1 Verner's dense() is the state, not its polynomial
+        const double x = st.dense(t0 + th * (t1 - t0), i);
+        CHECK(st.dense_poly(i)(th) == Approx(x).epsilon(1e-14));
+      }
+    CHECK(st.dense_poly(1)(0.0) == st.previous_state()[1]);
+  };
+  check(DormandPrince<2>(1e-6, 1e-9));
+  check(Tsitouras<2>(1e-6, 1e-9));
+  check(Verner<2>(1e-6, 1e-9));
+}

@@ -80,3 +80,21 @@ TEST_CASE("lane stepper: the lazy dense output has the bits of one built at once
     }
   }
 }
+
+TEST_CASE("lane stepper: dense_poly is each lane's dense output in the fraction of its step", "[numerics][lanes]") {
+  const Oscillator sys;
+  Stepper st = started(sys);
+  int checked = 0;
+  for (int attempt = 0; attempt < 40; ++attempt) {
+    const LaneMask<W> accepted = st.try_step(sys);
+    for (int j = 0; j < W; ++j) {
+      if (!accepted[j]) continue;
+      const double t0 = st.previous_time(j), t1 = st.current_time(j);
+      for (std::size_t i = 0; i < 4; ++i)
+        for (const double th : {0.0, 0.3, 0.7, 1.0})
+          CHECK(st.dense_poly(j, i)(th) == Approx(st.dense(j, t0 + th * (t1 - t0), i)).epsilon(1e-13).margin(1e-15));
+      ++checked;
+    }
+  }
+  CHECK(checked > 20);
+}

@@ -48,6 +48,7 @@ struct LaneView {
   St& st;
   int lane;
   double dense(double t, std::size_t i) const { return st.dense(lane, t, i); }
+  auto dense_poly(std::size_t i) const { return st.dense_poly(lane, i); }
   typename St::Scalar state() const { return st.state(lane); }
   typename St::Scalar previous_state() const { return st.previous_state(lane); }
   double previous_time() const { return st.previous_time(lane); }

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <boost/random/exponential_distribution.hpp>
 
 #include "saltation/core/progress.hpp"
@@ -14,6 +15,7 @@
 #include "saltation/flight/setup.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
 #include "saltation/numerics/integrator.hpp"
+#include "saltation/numerics/polynomial.hpp"
 #include "saltation/physics/landing.hpp"
 
 namespace saltation::flight {
@@ -25,7 +27,8 @@ namespace saltation::flight {
 // stretched to tol, which closes the bracket around a converged estimate. It ends when the bracket is at most 2 tol wide,
 // tol = 5e-13 of [lo, hi] (at least 2 ulps): an impact time within 1e-12 of its step moves the impact point
 // by 1e-12 of the step's travel, below the dense output's own error at any accepted rtol. Returns the end of
-// smaller |g| (~6 evaluations for an impact or an apex; Boost's toms748 took as many, at 4x the cost).
+// smaller |g| (~6 evaluations for an impact or an apex; Boost's toms748 took as many, at 4x the cost). The events
+// solve the steppers' dense polynomials by polynomial_root instead (DenseRoots), to the same tolerance in theta.
 template <class G>
 double locate(G&& g, double lo, double hi, double glo, double ghi) {
   if (glo == 0.0 || ghi == 0.0) return glo == 0.0 ? lo : hi;
@@ -67,6 +70,46 @@ template <class Stepper>
   return st.dense(t, i);
 }
 
+// The roots of the events on one step's dense output, one code for every stepper. A stepper with dense_poly
+// (numerics/integrator.hpp, lane_stepper.hpp) gives a component as a polynomial in theta, the fraction of the step,
+// fetched once and solved by polynomial_root (Newton's method, ~3 evaluations of p, p' and p'' by Horner, no
+// conversion of t per evaluation); a point is kept as t and theta, so the value there needs no division either.
+// Other steppers (bench/bench_integrator.cpp's odeint one, exact paths in tests) are solved by locate on dense(t).
+template <class Stepper, class = void>
+struct DenseRoots {
+  struct At {
+    double t;
+  };
+  const Stepper& st;
+  At at(double t) const { return {t}; }
+  // The root of component i minus `level` between a and b, where it is ga and gb.
+  At root(std::size_t i, double level, At a, At b, double ga, double gb) const {
+    return {locate([&](double t) { return st.dense(t, i) - level; }, a.t, b.t, ga, gb)};
+  }
+  double value(std::size_t i, At x) const { return st.dense(x.t, i); }
+};
+
+template <class Stepper>
+struct DenseRoots<Stepper, std::void_t<decltype(std::declval<const Stepper&>().dense_poly(std::size_t{}))>> {
+  struct At {
+    double t, theta;
+  };
+  const Stepper& st;
+  At at(double t) const {
+    const double t0 = st.previous_time(), t1 = st.current_time();
+    return {t, t == t0 ? 0.0 : t == t1 ? 1.0 : (t - t0) / (t1 - t0)};
+  }
+  At root(std::size_t i, double level, At a, At b, double ga, double gb) const {
+    auto p = st.dense_poly(i);
+    p.c[0] -= level;
+    const double theta = polynomial_root(p, a.theta, b.theta, ga, gb);
+    if (theta == a.theta || theta == b.theta) return theta == a.theta ? a : b;  // an end: its t exactly
+    const double t0 = st.previous_time();
+    return {t0 + theta * (st.current_time() - t0), theta};
+  }
+  double value(std::size_t i, At x) const { return st.dense_poly(i)(x.theta); }
+};
+
 // Event: impact, the centre crossing the contact plane y = 1/2 downward (the bed of the uniform law;
 // as the loop's `bed` it flies from that plane and records nothing more).
 struct ImpactEvent {
@@ -77,17 +120,18 @@ struct ImpactEvent {
   // a rise below round-off lands at its apex.
   template <class Stepper>
   [[gnu::always_inline]] static ImpactEvent locate_in(const Stepper& st, double t0, double te) {
-    const auto height = [&](double t) { return st.dense(t, 1) - 0.5; };
-    const auto vertical = [&](double t) { return st.dense(t, 3); };
     const double g_end = value_at(st, te, 1) - 0.5;
     if (!(g_end < 0.0)) return {false, te};
-    double ta = t0, ga = value_at(st, t0, 1) - 0.5;
+    const DenseRoots<Stepper> d{st};
+    auto a = d.at(t0);
+    const auto e = d.at(te);
+    double ga = value_at(st, t0, 1) - 0.5;
     if (ga <= 0.0) {
       const double va = value_at(st, t0, 3), vb = value_at(st, te, 3);
-      ta = va > 0.0 && vb <= 0.0 ? locate(vertical, t0, te, va, vb) : t0;
-      ga = height(ta);
+      if (va > 0.0 && vb <= 0.0) a = d.root(3, 0.0, a, e, va, vb);
+      ga = d.value(1, a) - 0.5;
     }
-    return {true, ga > 0.0 ? locate(height, ta, te, ga, g_end) : ta};
+    return {true, ga > 0.0 ? d.root(1, 0.5, a, e, ga, g_end).t : a.t};
   }
 
   // Descending: end the next step at the linearly predicted impact, so that its stages do not reach below
@@ -219,11 +263,13 @@ struct ApexObserver {
   double y_max = 0.5;
   template <class Stepper>
   [[gnu::always_inline]] void observe(const Stepper& st, double t0, double t_end) {
-    const auto vertical = [&](double t) { return st.dense(t, 3); };
     const double v_end = value_at(st, t_end, 3);
     if (v_end <= 0.0 && t_end > t0) {
       const double v_start = value_at(st, t0, 3);
-      if (v_start > 0.0) y_max = std::max(y_max, st.dense(locate(vertical, t0, t_end, v_start, v_end), 1));
+      if (v_start > 0.0) {
+        const DenseRoots<Stepper> d{st};
+        y_max = std::max(y_max, d.value(1, d.root(3, 0.0, d.at(t0), d.at(t_end), v_start, v_end)));
+      }
     }
     y_max = std::max(y_max, value_at(st, t_end, 1));
   }
@@ -269,7 +315,7 @@ class TrajectoryRecorder {
 inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
   if (m.selection.basset || m.scene.integrator.stepper == StepperKind::Verner) return 0.05;
   const double g = m.params.weight * m.params.inv_mass;
-  const double h = 0.08 * std::hypot(vx, vy) / g * std::pow(m.scene.integrator.rtol / 1e-4, 0.2);
+  const double h = 0.08 * std::hypot(vx, vy) / g * m.takeoff_rtol_scale;
   return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
 }
 

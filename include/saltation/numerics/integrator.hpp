@@ -4,7 +4,8 @@
 //   Stepper(rtol, atol, controlled);
 //   initialize(sys, x0, t0, h0); step(sys) -> StepStatus; previous_time(), current_time(),
 //   state(), previous_state(), dense(t, i) (component i of the dense output at t in [previous, current]),
-//   limit_next_step(h), evaluations().
+//   limit_next_step(h), evaluations(); optionally dense_poly(i), that component as a Polynomial in the
+//   fraction of the step (numerics/polynomial.hpp), on which the events find their roots.
 // A system is a callable sys(const State& x, State& dxdt, double t); no heap, no std::function.
 // One class, ExplicitRungeKutta, runs every pair from its tableau (numerics/tableaus.hpp); the three pairs:
 //   DormandPrince (5(4), Dormand & Prince 1980), Tsitouras (5(4), Tsitouras 2011), Verner (6(5), Verner 2010).
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "saltation/numerics/polynomial.hpp"
 #include "saltation/numerics/tableaus.hpp"
 
 namespace saltation {
@@ -97,6 +99,7 @@ class ShampineDense {
     const double th1 = 1.0 - th;
     return r1_[i] + th * (r2_[i] + th1 * (r3_[i] + th * (r4_[i] + th1 * r5_[i])));
   }
+  Polynomial<4> poly(std::size_t i) const { return hermite_dense(r1_[i], r2_[i], r3_[i], r4_[i], r5_[i]); }
 
  private:
   State r1_{}, r2_{}, r3_{}, r4_{}, r5_{};
@@ -124,6 +127,12 @@ class PolynomialDense {
     double p = q_[D - 1][i];
     for (std::size_t j = D - 1; j-- > 0;) p = q_[j][i] + th * p;
     return x0_[i] + th * p;
+  }
+  Polynomial<D> poly(std::size_t i) const {
+    Polynomial<D> p;
+    p.c[0] = x0_[i];
+    for (std::size_t j = 0; j < D; ++j) p.c[j + 1] = q_[j][i];
+    return p;
   }
 
  private:
@@ -216,6 +225,12 @@ class ExplicitRungeKutta {
       if (!extra_ready_) complete_dense();
     }
     return dense_.value((t - t_old_) / (t_ - t_old_), i);
+  }
+  // Component i of the dense output as a polynomial in th = (t - previous_time()) / (current_time() - previous_time()).
+  auto dense_poly(std::size_t i) const {
+    if constexpr (K > S)
+      if (!extra_ready_) complete_dense();
+    return dense_.poly(i);
   }
 
  private:

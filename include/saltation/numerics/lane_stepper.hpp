@@ -13,6 +13,7 @@
 #include <cstdint>
 
 #include "saltation/numerics/lane_math.hpp"
+#include "saltation/numerics/polynomial.hpp"
 
 namespace saltation {
 
@@ -114,6 +115,11 @@ class LaneDormandPrince {
     if (fresh_.m[j]) build_dense(j, stages_[cur_]);
     const double th = (t - t_old_[j]) / (t_[j] - t_old_[j]), th1 = 1.0 - th;
     return r1_[i][j] + th * (r2_[i][j] + th1 * (r3_[i][j] + th * (r4_[i][j] + th1 * r5_[i][j])));
+  }
+  // Lane j's component i of the dense output as a polynomial in th = (t - previous_time(j)) / (its step).
+  Polynomial<4> dense_poly(int j, std::size_t i) const {
+    if (fresh_.m[j]) build_dense(j, stages_[cur_]);
+    return hermite_dense(r1_[i][j], r2_[i][j], r3_[i][j], r4_[i][j], r5_[i][j]);
   }
 
  private:
