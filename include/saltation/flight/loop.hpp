@@ -72,7 +72,7 @@ template <class Stepper>
 
 // The roots of the events on one step's dense output, one code for every stepper. A stepper with dense_poly
 // (numerics/integrator.hpp, lane_stepper.hpp) gives a component as a polynomial in theta, the fraction of the step,
-// fetched once and solved by polynomial_root (Newton's method, ~3 evaluations of p, p' and p'' by Horner, no
+// fetched once and solved by polynomial_root (Halley's method, ~2 evaluations of p and its derivatives, no
 // conversion of t per evaluation); a point is kept as t and theta, so the value there needs no division either.
 // Other steppers (bench/bench_integrator.cpp's odeint one, exact paths in tests) are solved by locate on dense(t).
 template <class Stepper, class = void>
