@@ -9,36 +9,43 @@ namespace saltation {
 namespace {
 double standard_normal(Engine& engine) { return boost::random::normal_distribution<double>(0.0, 1.0)(engine); }
 
-// T_L = nu_t / sigma_v^2 at y for the given sigma_v.
-double lagrangian_time_for(const OpenChannelTurbulence& t, double y, double sv) {
-  const double eddy_viscosity = t.kappa * t.shear * t.height(y) * (1.0 - std::min(t.xi(y), t.xi_max));
-  return eddy_viscosity / (sv * sv);
-}
-
-// The Ornstein-Uhlenbeck coefficients frozen at y, from one evaluation of the profiles (a draw needs T_L twice).
-struct Frozen {
-  double tl, dsigma_v_dy;
+// T_L = nu_t / sigma_v^2 and tau_eta = sqrt(nu / eps) at y for the given sigma_v, from one xi and height.
+struct TimeScales {
+  double tl, tau;
 };
-Frozen frozen_at(const OpenChannelTurbulence& t, double y) {
-  const OpenChannelTurbulence::Local l = t.local(y);
-  return {lagrangian_time_for(t, y, l.sigma_v), l.dsigma_v_dy};
+TimeScales time_scales(const OpenChannelTurbulence& t, double y, double sv) {
+  const double z = t.height(y), stress = 1.0 - std::min(t.xi(y), t.xi_max);
+  const double eddy_viscosity = t.kappa * t.shear * z * stress;
+  const double dissipation = t.shear * t.shear * t.shear * stress / (t.kappa * z);
+  return {eddy_viscosity / (sv * sv), std::sqrt(t.viscosity / dissipation)};
 }
 
-FluidSample advance_frozen(const Frozen& f, const FluidSample& s, double dt, Engine& engine) {
-  const double tl = f.tl;
-  const OuFactors k = ou_factors(dt / tl);
+FluidSample advance_by(const OuFactors& k, double tl, double dsigma_v_dy, const FluidSample& s, Engine& engine) {
   FluidSample out;
-  out.w = k.a * s.w - k.m * tl * f.dsigma_v_dy + k.noise * standard_normal(engine);
+  out.w = k.a * s.w - k.m * tl * dsigma_v_dy + k.noise * standard_normal(engine);
   out.c = k.a * s.c + k.noise * standard_normal(engine);
   return out;
 }
+
+OuFactors factors_from(double m) { return {1.0 + m, m, std::sqrt(-m * (2.0 + m))}; }
 }  // namespace
+
+double expm1_half(double y) {
+  // e^y - 1 = y + y^2 Q(y), Q the Taylor series of (e^y - 1 - y) / y^2 to y^12 (truncation < 0.3 ulp at y = -1/2),
+  // by Estrin's scheme; y exact, so the rounding is that of the small correction y^2 Q (|y^2 Q| < |y| / 3).
+  constexpr double c[13] = {1.0 / 2,          1.0 / 6,           1.0 / 24,           1.0 / 120,         1.0 / 720,
+                            1.0 / 5040,       1.0 / 40320,       1.0 / 362880,       1.0 / 3628800,     1.0 / 39916800,
+                            1.0 / 479001600,  1.0 / 6227020800., 1.0 / 87178291200.};
+  const double y2 = y * y, y4 = y2 * y2, y8 = y4 * y4;
+  const double q0 = (c[0] + c[1] * y) + (c[2] + c[3] * y) * y2, q1 = (c[4] + c[5] * y) + (c[6] + c[7] * y) * y2;
+  const double q2 = (c[8] + c[9] * y) + (c[10] + c[11] * y) * y2;
+  return y + y2 * ((q0 + q1 * y4) + (q2 + c[12] * y4) * y8);
+}
 
 OuFactors ou_factors(double x) {
   // One expm1 for all three: e^-x = 1 + m and 1 - e^-2x = -m (2 + m), without cancellation since m is in (-1, 0].
   // a = 1 + m is exact to an ulp of 1: relative for x <= 1/2 (a path's dt <= T_L / 2), where a >= 0.6.
-  const double m = std::expm1(-x);
-  return {1.0 + m, m, std::sqrt(-m * (2.0 + m))};
+  return factors_from(x <= 0.5 ? expm1_half(-x) : std::expm1(-x));
 }
 
 double OpenChannelTurbulence::sigma_v(double y) const { return local(y).sigma_v; }
@@ -51,16 +58,17 @@ double OpenChannelTurbulence::correlation(double y) const { return local(y).corr
 
 double OpenChannelTurbulence::dcorrelation_dy(double y) const { return local(y).dcorrelation_dy; }
 
-double OpenChannelTurbulence::lagrangian_time(double y) const { return lagrangian_time_for(*this, y, sigma_v(y)); }
+double OpenChannelTurbulence::lagrangian_time(double y) const { return time_scales(*this, y, sigma_v(y)).tl; }
 
 double OpenChannelTurbulence::dissipation(double y) const {
   return shear * shear * shear * (1.0 - std::min(xi(y), xi_max)) / (kappa * height(y));
 }
 
-double OpenChannelTurbulence::kolmogorov_time(double y) const { return std::sqrt(viscosity / dissipation(y)); }
+double OpenChannelTurbulence::kolmogorov_time(double y) const { return time_scales(*this, y, 1.0).tau; }
 
 double OpenChannelTurbulence::sample_interval(double y) const {
-  return std::min(kolmogorov_time(y), 0.5 * lagrangian_time(y));
+  const TimeScales s = time_scales(*this, y, sigma_v(y));
+  return std::min(s.tau, 0.5 * s.tl);
 }
 
 Vec2 fluctuation(const OpenChannelTurbulence& t, const FluidSample& s, double y) {
@@ -76,7 +84,9 @@ FluidSample stationary_sample(Engine& engine) {
 }
 
 FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double y, double dt, Engine& engine) {
-  return advance_frozen(frozen_at(t, y), s, dt, engine);
+  const OpenChannelTurbulence::Local l = t.local(y);
+  const double tl = time_scales(t, y, l.sigma_v).tl;
+  return advance_by(ou_factors(dt / tl), tl, l.dsigma_v_dy, s, engine);
 }
 
 FluidSample FluidPath::at(double t) const {
@@ -84,13 +94,17 @@ FluidSample FluidPath::at(double t) const {
   return {from.w + f * (to.w - from.w), from.c + f * (to.c - from.c)};
 }
 
-void FluidPath::next(const OpenChannelTurbulence& t, double y, Engine& engine) {
-  const Frozen f = frozen_at(t, y);
-  const double dt = std::min(t.kolmogorov_time(y), 0.5 * f.tl);  // sample_interval(y)
+OpenChannelTurbulence::Local FluidPath::next(const OpenChannelTurbulence& t, double y, Engine& engine) {
+  static const OuFactors half = ou_factors(0.5);  // dt = T_L / 2, x = 1/2 exactly: most samples near the bed
+  const OpenChannelTurbulence::Local l = t.local(y);
+  const TimeScales s = time_scales(t, y, l.sigma_v);
+  const bool half_binds = !(s.tau < 0.5 * s.tl);
+  const double dt = half_binds ? 0.5 * s.tl : s.tau;  // sample_interval(y)
   from = to;
-  to = advance_frozen(f, from, dt, engine);
+  to = advance_by(half_binds ? half : ou_factors(s.tau / s.tl), s.tl, l.dsigma_v_dy, from, engine);
   t_from = t_to;
   t_to += dt;
+  return l;
 }
 
 void FluidPath::shift(double t0) {

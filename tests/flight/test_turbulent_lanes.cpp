@@ -151,13 +151,13 @@ TEST_CASE("lanes at a fluid sample: the patched first stage is a full evaluation
     sys(x, before, t);
     dry(x, dry_before, t);
     const FluidSample rate_before = path.rate();
-    path.next(fx.turbulence, x[1], engine);
+    const OpenChannelTurbulence::Local l = path.next(fx.turbulence, x[1], engine);
     sys(x, full, t);
     dry(x, dry_after, t);
     patched = before;
-    after_fluid_sample(sys, x, t, rate_before, path.rate(), patched);
+    after_fluid_sample(sys, x, t, l, rate_before, path.rate(), patched);
     Dry::State dry_patched = dry_before;
-    after_fluid_sample(dry, x, t, rate_before, path.rate(), dry_patched);
+    after_fluid_sample(dry, x, t, l, rate_before, path.rate(), dry_patched);
     CHECK(std::memcmp(patched.data(), before.data(), 2 * sizeof(double)) == 0);  // positions' rates unchanged
     CHECK(full[3] != before[3]);  // the sample does change the acceleration...
     for (int i = 0; i < 4; ++i) {

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <vector>
 #include <boost/random/normal_distribution.hpp>
 
@@ -189,7 +191,8 @@ TEST_CASE("turbulence: ou_factors from one expm1 equal exp(-x), expm1(-x) and sq
   // x = dt / T_L is at most 1/2 in a path (dt <= T_L / 2); the sweep goes beyond, down to 1e-300.
   for (double x = 1e-300; x < 40.0; x *= 1.37) {
     const OuFactors k = ou_factors(x);
-    CHECK(k.m == std::expm1(-x));
+    CHECK(k.m == (x <= 0.5 ? expm1_half(-x) : std::expm1(-x)));
+    CHECK(k.m == Approx(std::expm1(-x)).epsilon(4e-16));
     // a = 1 + m is exact to 1 ulp of 1 (absolute): relative to a for x <= 1/2, where a >= 0.6.
     if (x <= 0.5) CHECK(k.a == Approx(std::exp(-x)).epsilon(4e-16));
     CHECK(k.a == Approx(std::exp(-x)).margin(2.3e-16));
@@ -197,4 +200,34 @@ TEST_CASE("turbulence: ou_factors from one expm1 equal exp(-x), expm1(-x) and sq
   }
   const OuFactors half = ou_factors(0.5);
   CHECK(half.noise == Approx(std::sqrt(1.0 - std::exp(-1.0))).epsilon(4e-16));
+}
+
+namespace {
+// The distance of a and b in units in the last place (same sign, finite).
+double ulps_apart(double a, double b) {
+  std::int64_t i, j;
+  std::memcpy(&i, &a, sizeof a);
+  std::memcpy(&j, &b, sizeof b);
+  return std::abs(static_cast<double>(i - j));
+}
+}  // namespace
+
+TEST_CASE("turbulence: expm1_half is within 1.5 ulp of e^y - 1 on [-1/2, 0]", "[turbulence]") {
+  // Against expm1l (long double, 11 more bits) in ulps of the double result, and against std::expm1, on 2e5 points
+  // uniform in [-1/2, 0) and 4e4 geometric down to 1e-300 (the polynomial must keep e^y - 1 = y there).
+  double worst_exact = 0.0, worst_std = 0.0;
+  auto check = [&](double y) {
+    const double m = expm1_half(y), ref = std::expm1(y);
+    const long double exact = std::expm1(static_cast<long double>(y));
+    const double ulp = std::nextafter(std::abs(ref), 1.0) - std::abs(ref);
+    worst_exact = std::max(worst_exact, static_cast<double>(std::abs(m - exact) / ulp));
+    worst_std = std::max(worst_std, ulps_apart(m, ref));
+  };
+  for (int i = 0; i < 200000; ++i) check(-0.5 * (i + 1) / 200000.0);
+  for (double y = -0.5; y < -1e-300; y *= 0.983) check(y);
+  check(-0.5);
+  INFO("max error " << worst_exact << " ulp, max distance to std::expm1 " << worst_std << " ulp");
+  CHECK(worst_exact <= 1.5);
+  CHECK(worst_std <= 2.0);
+  CHECK(expm1_half(-0.5) == Approx(std::expm1(-0.5)).epsilon(2.3e-16));
 }

@@ -62,17 +62,18 @@ struct tuple_has : std::false_type {};
 template <class T, class... U>
 struct tuple_has<T, std::tuple<U...>> : std::bool_constant<(std::is_same_v<T, U> || ...)> {};
 
-// The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), and
-// the path's rates before and after: the fluctuation seen is continuous at the sample, its rate enters only the
+// The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), the
+// profiles l at x[1] (FluidPath::next's) and the path's rates before and after: the fluctuation seen is continuous at the sample, its rate enters only the
 // added-mass term's Du_f/Dt (memoryless systems: Basset's d u_f/dt does not fly in lanes), and linearly, so dx
 // changes by that term's change alone, without an evaluation (tests/flight/test_turbulent_lanes.cpp compares it
 // with one).
 template <class Sys>
-void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t, const FluidSample& before,
-                        const FluidSample& after, typename Sys::State& dx) {
+void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t,
+                        const OpenChannelTurbulence::Local& l, const FluidSample& before, const FluidSample& after,
+                        typename Sys::State& dx) {
   static_assert(!Sys::has_history, "a history term sees the rate along the particle path too");
   if constexpr (tuple_has<FluidAcceleration, decltype(sys.terms)>::value) {
-    const auto jump = fluctuation_rate_jump(sys.flow.turbulence, x[1], {after.w - before.w, after.c - before.c});
+    const auto jump = fluctuation_rate_jump(l, {after.w - before.w, after.c - before.c});
     const Point<TurbulentFlow> p{sys.flow, x.data(), x[1], x[2], x[3], 0.0, 0.0, 0.0, 0.0, jump[0], jump[1], 0.0, t};
     double ax = 0.0, ay = 0.0;
     std::get<FluidAcceleration>(sys.terms).add(p, ax, ay);
@@ -181,16 +182,17 @@ class LaneFlights {
       const double t = st_.current_time(j);
       if (t >= path.t_to - 1e-12 * std::max(1.0, path.t_to)) {
         const typename Sys::State x = st_.state(j);
-        const FluidSample before = path.rate();
-        path.next(sys_.flow.turbulence, x[1], *lanes_[j].job.engine);
-        lane_paths_.load(j, path);
+        const FluidSample before{lane_paths_.rate_w[j], lane_paths_.rate_c[j]};  // path.rate(), loaded
+        const OpenChannelTurbulence::Local l = path.next(sys_.flow.turbulence, x[1], *lanes_[j].job.engine);
+        const FluidSample after = path.rate();
+        lane_paths_.load(j, path, after);
         ++lanes_[j].f.fluid_samples;
         typename Sys::State dx = st_.derivative(j);
         if constexpr (Sys::has_history) {  // a history term's rate along the particle path: evaluate afresh
           rhs(j, x, dx, t);
           ++lanes_[j].f.rhs_evaluations;
         } else {
-          after_fluid_sample(sys_, x, t, before, path.rate(), dx);
+          after_fluid_sample(sys_, x, t, l, before, after, dx);
         }
         st_.set_derivative(j, dx);
       }

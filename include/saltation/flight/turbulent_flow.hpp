@@ -17,8 +17,8 @@ namespace saltation::flight {
 // seen is vector code.
 struct LaneFluidPaths {
   alignas(64) double w[8]{}, c[8]{}, t_from[8]{}, rate_w[8]{}, rate_c[8]{};  // from, t_from and rate()
-  void load(int j, const FluidPath& p) {
-    const FluidSample r = p.rate();
+  void load(int j, const FluidPath& p) { load(j, p, p.rate()); }
+  void load(int j, const FluidPath& p, const FluidSample& r) {  // r = p.rate()
     w[j] = p.from.w, c[j] = p.from.c, t_from[j] = p.t_from, rate_w[j] = r.w, rate_c[j] = r.c;
   }
   template <int W>
@@ -70,10 +70,9 @@ template <class T>
           l.dsigma_v_dy * v * w + l.sigma_v * rw, uhat};
 }
 
-// The change of the fluctuation's rates (du', dv') at height y when the path's rate changes by d at a sample and
-// the rest stays: fluctuation_from is linear in the rate (rw, rc).
-inline std::array<double, 2> fluctuation_rate_jump(const OpenChannelTurbulence& t, double y, const FluidSample& d) {
-  const OpenChannelTurbulence::Local l = t.local(y);
+// The change of the fluctuation's rates (du', dv') at a height with the profiles l when the path's rate changes by
+// d at a sample and the rest stays: fluctuation_from is linear in the rate (rw, rc).
+inline std::array<double, 2> fluctuation_rate_jump(const OpenChannelTurbulence::Local& l, const FluidSample& d) {
   const double rho = l.correlation, q = std::sqrt(1.0 - rho * rho);
   return {l.sigma_u * (rho * d.w + q * d.c), l.sigma_v * d.w};
 }

@@ -99,11 +99,14 @@ FluidSample stationary_sample(Engine& engine);
 FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double y, double dt, Engine& engine);
 
 // The Ornstein-Uhlenbeck factors over dt = x T_L: a = e^-x, m = e^-x - 1 (so that (1 - a) = -m) and
-// noise = sqrt(1 - a^2), from one expm1.
+// noise = sqrt(1 - a^2), from one expm1 (expm1_half for x <= 1/2, a path's range).
 struct OuFactors {
   double a, m, noise;
 };
 OuFactors ou_factors(double x);
+
+// e^y - 1 for y in [-1/2, 0] by a polynomial, within 1.5 ulp (std::expm1: a glibc call costing more than the draw).
+double expm1_half(double y);
 
 // The fluid seen along a path: samples `from` at time t_from and `to` at t_to, interpolated linearly between.
 // Times are relative to the current hop's start; carried from hop to hop (and through a rest) by shift().
@@ -113,12 +116,13 @@ struct FluidPath {
 
   // Interpolated normalised state at t in [t_from, t_to], and its (constant) rate of change.
   FluidSample at(double t) const;
-  FluidSample rate() const {  // inline: the lanes take it three times per sample
+  FluidSample rate() const {  // inline: the lanes take it once per sample
     const double span = t_to - t_from;
     return span > 0.0 ? FluidSample{(to.w - from.w) / span, (to.c - from.c) / span} : FluidSample{};
   }
-  // The next interval: `to` becomes `from`, a new `to` is drawn at the position y reached at t_to.
-  void next(const OpenChannelTurbulence& t, double y, Engine& engine);
+  // The next interval: `to` becomes `from`, a new `to` is drawn at the position y reached at t_to. Returns the
+  // profiles at y (t.local(y)), which the lanes' after_fluid_sample needs too.
+  OpenChannelTurbulence::Local next(const OpenChannelTurbulence& t, double y, Engine& engine);
   // Re-bases times on a new origin t0 (the end of a hop becomes the start of the next).
   void shift(double t0);
 };
