@@ -231,3 +231,20 @@ TEST_CASE("turbulence: expm1_half is within 1.5 ulp of e^y - 1 on [-1/2, 0]", "[
   CHECK(worst_std <= 2.0);
   CHECK(expm1_half(-0.5) == Approx(std::expm1(-0.5)).epsilon(2.3e-16));
 }
+
+TEST_CASE("turbulence: sample_interval is min(tau_eta, T_L / 2) to the bit on both sides of the crossover",
+          "[turbulence]") {
+  // The interval skips the root where T_L / 2 binds clearly; the viscosities put the crossover at several heights.
+  int half = 0, kolmogorov = 0;
+  for (double nu : {0.005, 0.02, 0.08, 0.3}) {
+    OpenChannelTurbulence t = channel();
+    t.viscosity = nu;
+    for (double y = 0.5; y < 21.0; y += 0.0137) {
+      const double tau = t.kolmogorov_time(y), h = 0.5 * t.lagrangian_time(y);
+      CHECK(t.sample_interval(y) == std::min(tau, h));
+      (tau < h ? kolmogorov : half) += 1;
+    }
+  }
+  CHECK(half > 100);
+  CHECK(kolmogorov > 100);
+}
