@@ -34,12 +34,10 @@ FluidSample advance_by(const OuFactors& k, double tl, double dsigma_v_dy, const 
   out.c = k.a * s.c + k.noise * standard_normal(engine);
   return out;
 }
-
-OuFactors factors_from(double m) { return {1.0 + m, m, std::sqrt(-m * (2.0 + m))}; }
 }  // namespace
 
 double expm1_half(double y) {
-  // e^y - 1 = y + y^2 Q(y), Q the Taylor series of (e^y - 1 - y) / y^2 to y^12 (truncation < 0.3 ulp at y = -1/2),
+  // e^y - 1 = y + y^2 Q(y), Q the Taylor series of (e^y - 1 - y) / y^2 to y^12 (truncation < 0.45 ulp at y = -1/2),
   // by Estrin's scheme; y exact, so the rounding is that of the small correction y^2 Q (|y^2 Q| < |y| / 3).
   constexpr double c[13] = {1.0 / 2,          1.0 / 6,           1.0 / 24,           1.0 / 120,         1.0 / 720,
                             1.0 / 5040,       1.0 / 40320,       1.0 / 362880,       1.0 / 3628800,     1.0 / 39916800,
@@ -53,7 +51,8 @@ double expm1_half(double y) {
 OuFactors ou_factors(double x) {
   // One expm1 for all three: e^-x = 1 + m and 1 - e^-2x = -m (2 + m), without cancellation since m is in (-1, 0].
   // a = 1 + m is exact to an ulp of 1: relative for x <= 1/2 (a path's dt <= T_L / 2), where a >= 0.6.
-  return factors_from(x <= 0.5 ? expm1_half(-x) : std::expm1(-x));
+  const double m = x <= 0.5 ? expm1_half(-x) : std::expm1(-x);
+  return {1.0 + m, m, std::sqrt(-m * (2.0 + m))};
 }
 
 double OpenChannelTurbulence::sigma_v(double y) const { return local(y).sigma_v; }

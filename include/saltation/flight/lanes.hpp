@@ -63,10 +63,10 @@ template <class T, class... U>
 struct tuple_has<T, std::tuple<U...>> : std::bool_constant<(std::is_same_v<T, U> || ...)> {};
 
 // The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), the
-// profiles l at x[1] (FluidPath::next's) and the path's rates before and after: the fluctuation seen is continuous at the sample, its rate enters only the
-// added-mass term's Du_f/Dt (memoryless systems: Basset's d u_f/dt does not fly in lanes), and linearly, so dx
-// changes by that term's change alone, without an evaluation (tests/flight/test_turbulent_lanes.cpp compares it
-// with one).
+// profiles l at x[1] (FluidPath::next's) and the path's rates before and after: the fluctuation seen is continuous
+// at the sample, its rate enters only the added-mass term's Du_f/Dt (memoryless systems: Basset's d u_f/dt does
+// not fly in lanes), and linearly, so dx changes by that term's change alone, without an evaluation
+// (tests/flight/test_turbulent_lanes.cpp compares it with one).
 template <class Sys>
 void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t,
                         const OpenChannelTurbulence::Local& l, const FluidSample& before, const FluidSample& after,
