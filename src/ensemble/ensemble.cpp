@@ -68,10 +68,13 @@ std::vector<JointHistogram> joint_histograms(const Scene& scene) {
   return joint;
 }
 
-// The bin of x on `spec` as Histogram::fill finds it, or -1 outside [min, max).
-std::ptrdiff_t bin_of(const HistogramSpec& spec, double x) {
+// Bins per unit of x on `spec`.
+double bin_scale(const HistogramSpec& spec) { return spec.bins / (spec.max - spec.min); }
+
+// The bin of x on `spec` (scale = bin_scale(spec)) as Histogram::fill finds it, or -1 outside [min, max).
+std::ptrdiff_t bin_of(const HistogramSpec& spec, double scale, double x) {
   if (!(x >= spec.min && x < spec.max)) return -1;
-  const auto bin = static_cast<std::ptrdiff_t>((x - spec.min) * (spec.bins / (spec.max - spec.min)));
+  const auto bin = static_cast<std::ptrdiff_t>((x - spec.min) * scale);
   return std::min<std::ptrdiff_t>(bin, spec.bins - 1);
 }
 
@@ -85,8 +88,13 @@ struct QuantityHistograms {
   explicit QuantityHistograms(const Scene& scene) {
     for (int q = 0; q < kQuantityCount; ++q) histograms.emplace_back(histogram_spec(scene, static_cast<Quantity>(q)));
   }
+  // The quantities' moments count alike (but after a non-finite value): one division for all of them.
   void record(const std::array<double, kQuantityCount>& v, QuantityMoments& moments) {
-    for (int q = 0; q < kQuantityCount; ++q) record_value(v[q], histograms[q], moments[q], nonfinite[q]);
+    const std::uint64_t n = moments[0].n;
+    const double r = 1.0 / static_cast<double>(n + 1);
+    for (int q = 0; q < kQuantityCount; ++q)
+      record_value(v[q], histograms[q], moments[q], nonfinite[q],
+                   moments[q].n == n ? r : 1.0 / static_cast<double>(moments[q].n + 1));
   }
   void merge(const QuantityHistograms& o) {
     for (int q = 0; q < kQuantityCount; ++q) histograms[q].merge(o.histograms[q]);
@@ -177,19 +185,23 @@ struct alignas(64) BatchMoments {
 }  // namespace
 
 void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite) {
+  record_value(x, histogram, moments, nonfinite, 1.0 / static_cast<double>(moments.n + 1));
+}
+
+void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite, double r) {
   if (!std::isfinite(x)) {
     ++nonfinite;
     return;
   }
   histogram.fill(x);
-  moments.add(x);
+  moments.add(x, r);
 }
 
 void CoMoments::add(double x, double y) {
   ++n;
-  const double dx = x - mean_x, dy = y - mean_y;
-  mean_x += dx / static_cast<double>(n);
-  mean_y += dy / static_cast<double>(n);
+  const double dx = x - mean_x, dy = y - mean_y, r = 1.0 / static_cast<double>(n);
+  mean_x += dx * r;
+  mean_y += dy * r;
   m2x += dx * (x - mean_x);
   m2y += dy * (y - mean_y);
   cxy += dx * (y - mean_y);
@@ -218,14 +230,15 @@ double CoMoments::correlation() const {
 
 JointHistogram::JointHistogram(Quantity qx, Quantity qy, const Scene& scene)
     : x(qx), y(qy), x_spec(histogram_spec(scene, qx)), y_spec(histogram_spec(scene, qy)),
-      counts(static_cast<std::size_t>(x_spec.bins) * y_spec.bins, 0) {}
+      counts(static_cast<std::size_t>(x_spec.bins) * y_spec.bins, 0), x_scale(bin_scale(x_spec)),
+      y_scale(bin_scale(y_spec)) {}
 
 void JointHistogram::fill(double vx, double vy) {
   if (!std::isfinite(vx) || !std::isfinite(vy)) {
     ++nonfinite;
     return;
   }
-  const std::ptrdiff_t i = bin_of(x_spec, vx), j = bin_of(y_spec, vy);
+  const std::ptrdiff_t i = bin_of(x_spec, x_scale, vx), j = bin_of(y_spec, y_scale, vy);
   if (i < 0 || j < 0) {
     ++outside;
     return;

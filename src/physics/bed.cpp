@@ -8,6 +8,7 @@
 #include "saltation/core/constants.hpp"
 #include "saltation/core/errors.hpp"
 #include "saltation/core/format.hpp"
+#include "saltation/numerics/atan2.hpp"
 
 namespace saltation {
 
@@ -34,9 +35,9 @@ double bisect(double good, double bad, double incidence) {
 }
 }  // namespace
 
-double incidence_angle(const Vec2& v) { return std::atan2(-v.y(), v.x()); }
+double incidence_angle(const Vec2& v) { return fast_atan2(-v.y(), v.x()); }
 
-double takeoff_angle(const Vec2& v) { return std::atan2(v.y(), v.x()); }
+double takeoff_angle(const Vec2& v) { return fast_atan2(v.y(), v.x()); }
 
 bool contact_reachable(double alpha, double incidence) {
   const Vec2 n = contact_normal(alpha);                             // unit D = 1
@@ -67,13 +68,15 @@ AngleRange admissible_range_geometric(double incidence) {
   return {lo, hi};
 }
 
-AngleRange admissible_range(double incidence) {
-  if (incidence > pi / 2) {  // moving upstream: the mirror image about alpha = 90 deg
-    const AngleRange m = admissible_range(pi - incidence);
+AngleRange admissible_range(double incidence) { return admissible_range(incidence, std::sin(incidence)); }
+
+AngleRange admissible_range(double incidence, double sin_incidence) {
+  if (incidence > pi / 2) {  // moving upstream: the mirror image about alpha = 90 deg (sin(pi - T) = sin T)
+    const AngleRange m = admissible_range(pi - incidence, sin_incidence);
     return {pi - m.hi, pi - m.lo};
   }
   const double lo = std::max(60.0 * deg, pi / 2 - incidence);
-  const double hi = incidence >= 30.0 * deg ? 120.0 * deg : pi - incidence - std::asin(1.0 - std::sin(incidence));
+  const double hi = incidence >= 30.0 * deg ? 120.0 * deg : pi - incidence - std::asin(1.0 - sin_incidence);
   return {lo, hi};
 }
 
@@ -145,9 +148,17 @@ double sample_landing_alpha(double incidence, Engine& engine) {
 }
 
 namespace {
-double splash_alpha(double incidence, const BedLaw& bed, Engine& engine) {
+// sin Theta_in = -v_y / |v| from the impact velocity's components (no sin call); sin of the angle when |v|
+// overflows or vanishes.
+double sin_incidence(const Vec2& impact_velocity, double incidence) {
+  const double speed = impact_velocity.norm();
+  return speed > 0.0 && speed < std::numeric_limits<double>::infinity() ? -impact_velocity.y() / speed
+                                                                          : std::sin(incidence);
+}
+
+double splash_alpha(const Vec2& impact_velocity, double incidence, const BedLaw& bed, Engine& engine) {
   if (bed.angle_pdf == CollisionAnglePdf::LandingPosition) return sample_landing_alpha(incidence, engine);
-  const AngleRange range = admissible_range(incidence);
+  const AngleRange range = admissible_range(incidence, sin_incidence(impact_velocity, incidence));
   // Boost's uniform_real never returns for lo == hi (a grazing impact): the range is then one angle.
   if (!(range.hi > range.lo)) return range.lo;
   return boost::random::uniform_real_distribution<double>(range.lo, range.hi)(engine);
@@ -156,7 +167,7 @@ double splash_alpha(double incidence, const BedLaw& bed, Engine& engine) {
 
 Rebound splash(const Vec2& impact_velocity, const BedLaw& bed, Engine& engine) {
   const double incidence = incidence_angle(impact_velocity);
-  Rebound r = rebound(impact_velocity, splash_alpha(incidence, bed, engine), bed);
+  Rebound r = rebound(impact_velocity, splash_alpha(impact_velocity, incidence, bed, engine), bed);
   r.incidence = incidence;
   return r;
 }

@@ -228,7 +228,8 @@ TEST_CASE("each hop's record is consistent with its flight and splash", "[ensemb
 }
 
 TEST_CASE("a hop's takeoff and incidence angles are the atan2 of its velocities, bit for bit", "[ensemble]") {
-  // They are taken from the previous rebound and the splash (not recomputed): the same atan2 of the same vectors.
+  // They are taken from the previous rebound and the splash (not recomputed): the same atan2 of the same vectors
+  // (takeoff_angle and incidence_angle, fast_atan2: tests/numerics/test_atan2.cpp bounds it against std::atan2).
   const Scene scene = small_scene({"bed.entrainment=\"fixed\""});
   const SaltationModel model(scene);
   Engine engine = make_stream(scene.ensemble.seed, 3);
@@ -236,9 +237,9 @@ TEST_CASE("a hop's takeoff and incidence angles are the atan2 of its velocities,
   follow_grain(model, initial_takeoff_velocity(scene), 40, engine, [&](const Hop& h) { hops.push_back(h); });
   for (const Hop& h : hops) {
     const Vec2 v0 = h.flight.takeoff_velocity, v1 = h.flight.impact_velocity;
-    CHECK(h.values[static_cast<int>(Quantity::TakeoffAngle)] == std::atan2(v0.y(), v0.x()) * degrees_per_radian);
+    CHECK(h.values[static_cast<int>(Quantity::TakeoffAngle)] == takeoff_angle(v0) * degrees_per_radian);
     if (h.flight.status == FlightStatus::Landed)
-      CHECK(h.values[static_cast<int>(Quantity::IncidenceAngle)] == std::atan2(-v1.y(), v1.x()) * degrees_per_radian);
+      CHECK(h.values[static_cast<int>(Quantity::IncidenceAngle)] == incidence_angle(v1) * degrees_per_radian);
   }
 }
 

@@ -364,3 +364,31 @@ TEST_CASE("events: polynomial_root brackets a root within tol on random quartics
   REQUIRE(tested > 300);
   CHECK(evaluations <= 4 * tested);  // ~2 per simple root (some near-double ones here); the secant in t took ~6
 }
+
+TEST_CASE("events: the apex's looser root tolerance keeps its height to round-off in fewer evaluations",
+          "[flight][events]") {
+  // A step over the apex: v_y nearly linear in theta (gravity, drag's curvature), y its integral. At the apex
+  // tolerance (ApexObserver::kRootTol) the root is within it, mostly after one evaluation, and the height there
+  // is the exact apex's to 1e-14 relative.
+  int evaluations_fine = 0, evaluations_apex = 0, cases = 0;
+  for (double curvature : {-0.3, -0.1, 0.02, 0.1, 0.25})
+    for (double root : {0.2, 0.45, 0.7, 0.93}) {
+      // v(theta) = -2 (theta - root) + curvature (theta - root)^2 + 0.05 (theta - root)^3
+      const double r = root, k = curvature;
+      Polynomial<4> v{{2.0 * r + k * r * r - 0.05 * r * r * r, -2.0 - 2.0 * k * r + 0.15 * r * r, k - 0.15 * r, 0.05,
+                       0.0}};
+      Polynomial<4> y{{1.0, v.c[0], v.c[1] / 2.0, v.c[2] / 3.0, v.c[3] / 4.0}};  // y' = v, y(0) = 1
+      const CountedQuartic fine(v), apex(v);
+      const double x_fine = polynomial_root(fine, 0.0, 1.0, v(0.0), v(1.0));
+      const double x_apex = polynomial_root(apex, 0.0, 1.0, v(0.0), v(1.0), flight::ApexObserver::kRootTol);
+      INFO("curvature " << k << " root " << r);
+      CHECK(std::abs(x_fine - r) <= kThetaTol);
+      CHECK(std::abs(x_apex - r) <= flight::ApexObserver::kRootTol);
+      CHECK(std::abs(y(x_apex) - y(r)) <= 1e-14 * y(r));
+      evaluations_fine += fine.evaluations;
+      evaluations_apex += apex.evaluations;
+      ++cases;
+    }
+  CHECK(evaluations_apex < evaluations_fine);
+  CHECK(evaluations_apex <= 1.3 * cases);
+}

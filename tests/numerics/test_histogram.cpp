@@ -133,3 +133,21 @@ TEST_CASE("progress line: percent, rate and ETA, reporter rate-limits its update
   CHECK(fast_out.str().find("10.0%") != std::string::npos);
   CHECK(fast_out.str().back() == '\n');
 }
+
+TEST_CASE("moments given the reciprocal count equal the moments that divide, to round-off", "[histogram]") {
+  // The ensemble's quantities share one 1 / (n + 1) (Moments::add(x, r)); add(x) is add(x, 1 / (n + 1)).
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> uniform(-3.0, 40.0);
+  Moments shared, own;
+  long double sum = 0.0L;
+  for (int k = 0; k < 5000; ++k) {
+    const double x = uniform(rng);
+    sum += x;
+    shared.add(x, 1.0 / static_cast<double>(shared.n + 1));
+    own.add(x);
+  }
+  CHECK(shared.n == own.n);
+  CHECK(shared.mean == own.mean);
+  CHECK(shared.m2 == own.m2);
+  CHECK(shared.mean == Approx(static_cast<double>(sum / 5000.0L)).epsilon(1e-13));
+}

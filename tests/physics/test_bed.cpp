@@ -284,3 +284,17 @@ TEST_CASE("splash: the rebound carries the incidence angle it drew alpha for", "
     CHECK(std::isnan(rebound(v, 1.5, law(0.75, 0.1)).incidence));
   }
 }
+
+TEST_CASE("admissible range from the impact velocity's sine equals the one from sin(incidence)", "[bed]") {
+  // splash passes sin Theta_in = -v_y / |v| instead of sin(incidence_angle(v)): the same range to round-off,
+  // upstream (mirrored) impacts included; given the same sine, the same bits.
+  for (double theta = 0.01; theta < 179.99; theta += 0.37) {
+    const Vec2 v = 3.0 * impact(theta);
+    const double incidence = incidence_angle(v);
+    const AngleRange exact = admissible_range(incidence), fast = admissible_range(incidence, -v.y() / v.norm());
+    CHECK(fast.lo == Approx(exact.lo).margin(1e-14));
+    CHECK(fast.hi == Approx(exact.hi).margin(1e-14));
+    const AngleRange same = admissible_range(incidence, std::sin(incidence));
+    CHECK((same.lo == exact.lo && same.hi == exact.hi));
+  }
+}

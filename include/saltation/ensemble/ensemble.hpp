@@ -79,6 +79,8 @@ struct QuantityStats {
 
 // Adds a recorded value to its histogram and moments, or counts it in `nonfinite` when it is NaN or infinite.
 void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite);
+// The same with r = 1 / (moments.n + 1) given (Moments::add).
+void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite, double r);
 
 // Streaming co-moments of pairs (x, y) for Pearson's r; merge() is Chan's pairwise update, so merging
 // batches in a fixed order gives the same bits for any split of the work.
@@ -99,6 +101,7 @@ struct JointHistogram {
   HistogramSpec x_spec, y_spec;
   std::vector<std::uint64_t> counts;
   std::uint64_t outside = 0, nonfinite = 0;
+  double x_scale, y_scale;  // bins per unit of x and of y
 
   JointHistogram(Quantity x, Quantity y, const Scene& scene);
   void fill(double vx, double vy);

@@ -130,6 +130,8 @@ class LaneFlights {
   void rhs(int j, const typename Sys::State& x, typename Sys::State& dx, double t) {
     if constexpr (Sys::has_history) {
       lane_rhs(j, x, dx, t);
+    } else if constexpr (!kTurbulent) {
+      sys_(x, dx, t);  // no path to set: no copy of the system
     } else {
       Sys one = sys_;
       if constexpr (kTurbulent) one.flow.path = &paths_[j];

@@ -29,10 +29,11 @@ namespace saltation::flight {
 // by 1e-12 of the step's travel, below the dense output's own error at any accepted rtol. Returns the end of
 // smaller |g| (~6 evaluations for an impact or an apex; Boost's toms748 took as many, at 4x the cost). The events
 // solve the steppers' dense polynomials by polynomial_root instead (DenseRoots), to the same tolerance in theta.
+// rel_tol replaces 5e-13 when given.
 template <class G>
-double locate(G&& g, double lo, double hi, double glo, double ghi) {
+double locate(G&& g, double lo, double hi, double glo, double ghi, double rel_tol = 5e-13) {
   if (glo == 0.0 || ghi == 0.0) return glo == 0.0 ? lo : hi;
-  const double tol = std::max(5e-13 * (hi - lo), 2.0 * std::numeric_limits<double>::epsilon() *
+  const double tol = std::max(rel_tol * (hi - lo), 2.0 * std::numeric_limits<double>::epsilon() *
                                                      std::max(std::abs(lo), std::abs(hi)));
   double x0 = lo, g0 = glo, x1 = hi, g1 = ghi;   // the last two iterates; x1 is an end of the bracket
   double last = 2.0 * (hi - lo), before = last;  // the last two steps
@@ -82,9 +83,9 @@ struct DenseRoots {
   };
   const Stepper& st;
   At at(double t) const { return {t}; }
-  // The root of component i minus `level` between a and b, where it is ga and gb.
-  At root(std::size_t i, double level, At a, At b, double ga, double gb) const {
-    return {locate([&](double t) { return st.dense(t, i) - level; }, a.t, b.t, ga, gb)};
+  // The root of component i minus `level` between a and b, where it is ga and gb (to rel_tol of [a, b]).
+  At root(std::size_t i, double level, At a, At b, double ga, double gb, double rel_tol = 5e-13) const {
+    return {locate([&](double t) { return st.dense(t, i) - level; }, a.t, b.t, ga, gb, rel_tol)};
   }
   double value(std::size_t i, At x) const { return st.dense(x.t, i); }
 };
@@ -99,10 +100,10 @@ struct DenseRoots<Stepper, std::void_t<decltype(std::declval<const Stepper&>().d
     const double t0 = st.previous_time(), t1 = st.current_time();
     return {t, t == t0 ? 0.0 : t == t1 ? 1.0 : (t - t0) / (t1 - t0)};
   }
-  At root(std::size_t i, double level, At a, At b, double ga, double gb) const {
+  At root(std::size_t i, double level, At a, At b, double ga, double gb, double rel_tol = 5e-13) const {
     auto p = st.dense_poly(i);
     p.c[0] -= level;
-    const double theta = polynomial_root(p, a.theta, b.theta, ga, gb);
+    const double theta = polynomial_root(p, a.theta, b.theta, ga, gb, rel_tol);
     if (theta == a.theta || theta == b.theta) return theta == a.theta ? a : b;  // an end: its t exactly
     const double t0 = st.previous_time();
     return {t0 + theta * (st.current_time() - t0), theta};
@@ -260,6 +261,10 @@ void stochastic_collision(double& u, double& v, const ContactLaw& contact, Engin
 
 // Observer: the highest centre position, from the root of v_y where it changes sign from + to -.
 struct ApexObserver {
+  // The height is stationary there: a root kRootTol of the step off moves it by about 4 kRootTol^2 = 4e-14 of
+  // the step's rise (y'' (h kRootTol)^2 / 2), far below the dense output's own error; the root then mostly takes
+  // 1 evaluation, not 2 (test_events bounds the apex against the closed form).
+  static constexpr double kRootTol = 1e-7;
   double y_max = 0.5;
   template <class Stepper>
   [[gnu::always_inline]] void observe(const Stepper& st, double t0, double t_end) {
@@ -268,7 +273,7 @@ struct ApexObserver {
       const double v_start = value_at(st, t0, 3);
       if (v_start > 0.0) {
         const DenseRoots<Stepper> d{st};
-        y_max = std::max(y_max, d.value(1, d.root(3, 0.0, d.at(t0), d.at(t_end), v_start, v_end)));
+        y_max = std::max(y_max, d.value(1, d.root(3, 0.0, d.at(t0), d.at(t_end), v_start, v_end, kRootTol)));
       }
     }
     y_max = std::max(y_max, value_at(st, t_end, 1));
@@ -315,7 +320,8 @@ class TrajectoryRecorder {
 inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
   if (m.selection.basset || m.scene.integrator.stepper == StepperKind::Verner) return 0.05;
   const double g = m.params.weight * m.params.inv_mass;
-  const double h = 0.08 * std::hypot(vx, vy) / g * m.takeoff_rtol_scale;
+  // |v| without hypot's care: a speed whose square overflows or underflows fails the check below all the same.
+  const double h = 0.08 * std::sqrt(vx * vx + vy * vy) / g * m.takeoff_rtol_scale;
   return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
 }
 

@@ -47,6 +47,7 @@ struct Moments {
   double m2 = 0.0;
 
   void add(double x);
+  void add(double x, double r);  // r = 1 / (n + 1): moments that count alike share one division
   void merge(const Moments& other);
   double mean_or_nan() const;
   double variance() const;  // sample variance (n - 1), NaN for n < 2
@@ -66,10 +67,12 @@ inline void Histogram::fill(double x) {
   }
 }
 
-inline void Moments::add(double x) {
+inline void Moments::add(double x) { add(x, 1.0 / static_cast<double>(n + 1)); }
+
+inline void Moments::add(double x, double r) {
   ++n;
   const double d = x - mean;
-  mean += d / static_cast<double>(n);
+  mean += d * r;
   m2 += d * (x - mean);
 }
 

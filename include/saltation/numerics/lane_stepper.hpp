@@ -138,12 +138,18 @@ class LaneDormandPrince {
   LaneMask<W> control(const L& h, const Stages& s) {
     static constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
                             e6 = 22.0 / 525, e7 = -1.0 / 40;
-    L err = 0.0;
+    // err = max_i |e_i| / sc_i as num / den, the largest ratio found by cross-multiplying: one division, not C
+    // (a NaN ratio is passed over, as lane_max does).
+    L num = 0.0, den = 1.0;
     for (std::size_t i = 0; i < C; ++i) {
       const L e = h * (e1 * k1_[i] + e3 * s.k3[i] + e4 * s.k4[i] + e5 * s.k5[i] + e6 * s.k6[i] + e7 * s.k7[i]);
       const L sc = atol_ + rtol_ * lane_max(abs(x_[i]), abs(s.xnew[i]));
-      err = lane_max(err, abs(e) / sc);
+      const L a = abs(e);
+      const LaneMask<W> larger = a * den > num * sc;
+      num = select(larger, a, num);
+      den = select(larger, sc, den);
     }
+    L err = num / den;
     err = select(err < INFINITY, err, L(1e10));
     const L log_err = fast_log(err);
     const LaneMask<W> accepted = err <= 1.0;

@@ -56,12 +56,12 @@ inline Polynomial<4> hermite_dense(double r1, double r2, double r3, double r4, d
 // stretched to tol, which closes the bracket around a converged estimate. It ends after a step whose error
 // estimate |step|^3 (d2^2 / (4 d1^2) + |d3 / (6 d1)|) (dk the k-th derivative) is below tol / 8 near a simple
 // root (|p d2| <= d1^2), or when the bracket is at most 2 tol wide, with tol = 5e-13 of [a, b] (at least 2 ulps of
-// 1, the scale of theta): flight/loop.hpp says why that is enough. A simple root takes 2 or 3 evaluations.
-// P is a Polynomial, or anything with its eval().
+// 1, the scale of theta; rel_tol instead of 5e-13 when given): flight/loop.hpp says why that is enough. A simple
+// root takes 2 or 3 evaluations. P is a Polynomial, or anything with its eval().
 template <class P>
-double polynomial_root(const P& p, double a, double b, double pa, double pb) {
+double polynomial_root(const P& p, double a, double b, double pa, double pb, double rel_tol = 5e-13) {
   if (pa == 0.0 || pb == 0.0) return pa == 0.0 ? a : b;
-  const double tol = std::max(5e-13 * (b - a), 2.0 * std::numeric_limits<double>::epsilon());
+  const double tol = std::max(rel_tol * (b - a), 2.0 * std::numeric_limits<double>::epsilon());
   const bool a_negative = pa < 0.0;
   double x = a + pa / (pa - pb) * (b - a);
   x = x > a && x < b ? x : 0.5 * (a + b);
@@ -79,7 +79,8 @@ double polynomial_root(const P& p, double a, double b, double pa, double pb) {
     const bool halley = x + step > a && x + step < b && std::abs(step) <= 0.5 * last;
     const double s3 = std::abs(step) * step * step;
     const bool near_simple_root = std::abs(v * d2) <= d1 * d1;  // not a tiny step beside a near-double root
-    if (halley && near_simple_root && s3 * (0.25 * d2 * d2 + std::abs(d3 * d1) / 6.0) <= 0.125 * tol * d1 * d1)
+    // The estimate's test times 6 (no division).
+    if (halley && near_simple_root && s3 * (1.5 * d2 * d2 + std::abs(d3 * d1)) <= 0.75 * tol * d1 * d1)
       return x + step;
     const bool tiny = std::abs(step) < tol;
     if (tiny && !stretched)

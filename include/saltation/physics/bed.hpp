@@ -19,10 +19,10 @@ struct AngleRange {
   double hi;
 };
 
-// Incidence angle of a downward velocity: atan2(-v_y, v_x), in (0, pi).
+// Incidence angle of a downward velocity: atan2(-v_y, v_x), in (0, pi) (fast_atan2, numerics/atan2.hpp).
 double incidence_angle(const Vec2& impact_velocity);
 
-// Takeoff angle Theta_out of a velocity: atan2(v_y, v_x), radians, in (-pi, pi].
+// Takeoff angle Theta_out of a velocity: atan2(v_y, v_x), radians, in (-pi, pi] (fast_atan2).
 double takeoff_angle(const Vec2& velocity);
 
 // True when a grain travelling along the incidence direction can first touch the bed
@@ -38,6 +38,8 @@ AngleRange admissible_range_geometric(double incidence);
 //   alpha_max = 120 deg for Theta_in >= 30 deg, else 180 deg - Theta_in - asin(1 - sin Theta_in);
 // mirrored about 90 deg for Theta_in > 90 deg.
 AngleRange admissible_range(double incidence);
+// The same with sin Theta_in given (the splash has it from the impact velocity's components).
+AngleRange admissible_range(double incidence, double sin_incidence);
 
 // Eq 13 exactly as printed, and with its radicals closed where the geometry needs them
 // (docs/collisions.md); both return alpha_max in radians, for 0 < Theta_in < 30 deg.
