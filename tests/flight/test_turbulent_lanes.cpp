@@ -55,8 +55,8 @@ struct Fixture {
 };
 
 template <int W>
-std::array<double, 5> field_bits(const LaneFluctuation<W>& f, int j) {
-  return {f.u[j], f.v[j], f.du[j], f.dv[j], f.uhat[j]};
+std::array<double, 4> field_bits(const LaneFluctuation<W>& f, int j) {
+  return {f.u[j], f.v[j], f.du[j], f.dv[j]};
 }
 }  // namespace
 
@@ -82,8 +82,8 @@ TEST_CASE("lanes' fluctuation seen: the scalar formula (std::exp, the path's own
     const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &fx.paths[j]};
     const Fluctuation s = fluctuation_seen(flow, fx.y[j], fx.v[j], fx.t[j]);
     const auto lane = field_bits(wide, j);
-    const std::array<double, 5> scalar = {s.u, s.v, s.du, s.dv, s.uhat};
-    for (int i = 0; i < 5; ++i) CHECK(lane[i] == Approx(scalar[i]).epsilon(1e-13).margin(1e-15));
+    const std::array<double, 4> scalar = {s.u, s.v, s.du, s.dv};
+    for (int i = 0; i < 4; ++i) CHECK(lane[i] == Approx(scalar[i]).epsilon(1e-13).margin(1e-15));
   }
 }
 
@@ -111,17 +111,18 @@ TEST_CASE("turbulence profiles on lanes: local(Lane<W>) matches local(double) on
   CHECK(l.dcorrelation_dy[2] != Approx(2.0 * OpenChannelTurbulence::decay * l.correlation[2] / (t.top + t.zero_plane)));
 }
 
-TEST_CASE("lift on lanes: streamwise_pair(Lane<W>) (one division for the logs, one for the exps) matches double",
+TEST_CASE("lift on lanes: streamwise_pair(Lane<W>) (one division for the logs, sigma_u ratios) matches double",
           "[flight][turbulence][lanes]") {
   const Fixture fx;
   const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, nullptr, nullptr};
-  Lane<8> ya, yb, uhat, ua, ub;
-  for (int j = 0; j < kLanes; ++j) ya[j] = fx.y[j] + 0.5, yb[j] = fx.y[j] - 0.5, uhat[j] = 1.5 - 0.4 * j;
-  streamwise_pair(flow, ya, yb, uhat, ua, ub);
+  Lane<8> y, u_prime, ua, ub;
+  for (int j = 0; j < kLanes; ++j) y[j] = fx.y[j], u_prime[j] = (1.5 - 0.4 * j) * fx.turbulence.sigma_u(fx.y[j]);
+  streamwise_pair(flow, y, u_prime, ua, ub);
   for (int j = 0; j < kLanes; ++j) {
     double sa, sb;
-    streamwise_pair(flow, ya[j], yb[j], uhat[j], sa, sb);
-    CHECK(sa == Approx(flow.mean.velocity(ya[j]) + fx.turbulence.sigma_u(ya[j]) * uhat[j]).epsilon(1e-15));
+    const double ya = fx.y[j] + 0.5, uhat = 1.5 - 0.4 * j;
+    streamwise_pair(flow, y[j], u_prime[j], sa, sb);
+    CHECK(sa == Approx(flow.mean.velocity(ya) + fx.turbulence.sigma_u(ya) * uhat).epsilon(1e-15));
     CHECK(ua[j] == Approx(sa).epsilon(1e-14).margin(1e-15));
     CHECK(ub[j] == Approx(sb).epsilon(1e-14).margin(1e-15));
   }

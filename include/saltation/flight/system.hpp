@@ -94,7 +94,7 @@ struct System {
     if constexpr (is_turbulent_v<FlowT>) {
       const auto f = fluctuation_seen(flow, y, v, t);
       const V mean_rate = v * flow.gradient(y);
-      return {flow, s.data(), y, u, v, flow.velocity(y) + f.u - u, f.v - v, mean_rate + f.du, f.dv, f.du, f.dv, f.uhat, t};
+      return {flow, s.data(), y, u, v, flow.velocity(y) + f.u - u, f.v - v, mean_rate + f.du, f.dv, f.du, f.dv, f.u, t};
     } else {
       const V mean_rate = needs_fluid_acceleration ? v * flow.gradient(y) : V(0.0);
       return {flow, s.data(), y, u, v, flow.velocity(y) - u, -v, mean_rate, 0.0, 0.0, 0.0, 0.0, t};

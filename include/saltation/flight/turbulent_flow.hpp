@@ -35,10 +35,10 @@ struct TurbulentFlow {
   FluidPath* path = nullptr;  // the hop's fluid seen: set per hop, advanced by FluidClock at its sample times
   const LaneFluidPaths* lanes = nullptr;  // the same for Lane<W> evaluations (set by flight/lanes.hpp)
 
+  template <class T>  // forced inline: GCC 12 called these from the lanes' right-hand side
+  [[gnu::always_inline]] T velocity(const T& y) const { return mean.velocity(y); }  // the mean part
   template <class T>
-  T velocity(const T& y) const { return mean.velocity(y); }  // the mean part
-  template <class T>
-  T gradient(const T& y) const { return mean.gradient(y); }
+  [[gnu::always_inline]] T gradient(const T& y) const { return mean.gradient(y); }
 };
 
 template <class FlowT>
@@ -51,7 +51,6 @@ template <class T>
 struct FluctuationOf {
   T u, v;    // u', v'
   T du, dv;  // their time derivatives along the path
-  T uhat;    // u' / sigma_u at the centre (lift scales it by sigma_u at the top and bottom)
 };
 using Fluctuation = FluctuationOf<double>;
 template <int W>
@@ -65,9 +64,9 @@ template <class T>
   using std::sqrt;
   const T rho = l.correlation, q = sqrt(1.0 - rho * rho);
   const T uhat = rho * w + q * c;
-  const T uhat_rate = rho * rw + q * rc + l.dcorrelation_dy * v * (w - rho / q * c);
+  const T uhat_rate = rho * rw + q * rc + l.dcorrelation_dy * v * (w - rho * q * l.inv_q2 * c);  // rho / q
   return {l.sigma_u * uhat, l.sigma_v * w, l.dsigma_u_dy * v * uhat + l.sigma_u * uhat_rate,
-          l.dsigma_v_dy * v * w + l.sigma_v * rw, uhat};
+          l.dsigma_v_dy * v * w + l.sigma_v * rw};
 }
 
 // The change of the fluctuation's rates (du', dv') at height y when the path's rate changes by d at a sample and
@@ -91,20 +90,20 @@ template <int W>
   const Lane<W> rw = p.lanes<W>(p.rate_w), rc = p.lanes<W>(p.rate_c), dt = t - p.lanes<W>(p.t_from);
   return fluctuation_from(f.turbulence.local(y), p.lanes<W>(p.w) + dt * rw, p.lanes<W>(p.c) + dt * rc, rw, rc, v);
 }
-// The streamwise fluid velocity at the heights ya and yb (the lift's top and bottom) for the normalised streamwise
-// fluctuation uhat (u' = sigma_u uhat): the log law's two logs at once (one division in lanes).
+// The streamwise fluid velocity at y + 1/2 and y - 1/2 (the lift's top and bottom) for the streamwise fluctuation
+// u' at the centre y, scaled there by sigma_u(y +- 1/2) / sigma_u(y): the log law's two logs at once (one
+// division in lanes), the ratios without an exp where no clamp applies (OpenChannelTurbulence::sigma_u_ratios).
 template <class T>
-[[gnu::always_inline]] inline void streamwise_pair(const LogLawFlow& f, const T& ya, const T& yb, const T&, T& ua, T& ub) {
-  f.velocity_pair(ya, yb, ua, ub);
+[[gnu::always_inline]] inline void streamwise_pair(const LogLawFlow& f, const T& y, const T&, T& ua, T& ub) {
+  f.velocity_pair(T(y + 0.5), T(y - 0.5), ua, ub);
 }
 template <class T>
-[[gnu::always_inline]] inline void streamwise_pair(const TurbulentFlow& f, const T& ya, const T& yb, const T& uhat, T& ua,
-                                                   T& ub) {
-  T sa, sb;
-  f.mean.velocity_pair(ya, yb, ua, ub);
-  f.turbulence.sigma_u_pair(ya, yb, sa, sb);
-  ua = ua + sa * uhat;
-  ub = ub + sb * uhat;
+[[gnu::always_inline]] inline void streamwise_pair(const TurbulentFlow& f, const T& y, const T& u_prime, T& ua, T& ub) {
+  T ra, rb;
+  f.mean.velocity_pair(T(y + 0.5), T(y - 0.5), ua, ub);
+  f.turbulence.sigma_u_ratios(y, ra, rb);
+  ua = ua + ra * u_prime;
+  ub = ub + rb * u_prime;
 }
 
 // A hop starts on a path whose next sample lies ahead (a path left exactly at a sample time moves on).

@@ -170,4 +170,26 @@ template <int W>
   fast_exp_pair(a, b, exp_a, exp_b);
 }
 
+// e^x as a fraction n / d, for callers that fold the division into one they make anyway (the turbulence
+// profiles, physics/turbulence.hpp): glibc's exp over 1 for double, exp_parts' (d + 2 p) 2^k over d for lanes.
+[[gnu::always_inline]] inline void rhs_exp_fraction(double x, double& n, double& d) {
+  n = std::exp(x);
+  d = 1.0;
+}
+template <int W>
+[[gnu::always_inline]] inline void rhs_exp_fraction(const Lane<W>& x, Lane<W>& n, Lane<W>& d) {
+  Lane<W> p, scale;
+  exp_parts(x, p, d, scale);
+  n = (d + 2.0 * p) * scale;
+}
+
+// Whether a condition holds in every lane (a branch that skips a fallback some lane may need; Basset's series).
+[[gnu::always_inline]] inline bool all_lanes(bool c) { return c; }
+template <int W>
+[[gnu::always_inline]] inline bool all_lanes(const LaneMask<W>& c) {
+  std::int64_t r = -1;
+  for (int i = 0; i < W; ++i) r &= c.m[i];
+  return r != 0;
+}
+
 }  // namespace saltation

@@ -33,11 +33,16 @@ struct OpenChannelTurbulence {
   double top;         // H / D, the water surface above the crest
   double viscosity;   // nu / (U D)
 
-  // The profiles and their height derivatives at y, from one exponential (the flight's right-hand side), for
-  // double (std::exp) or Lane<W> (fast_exp, one per lane vector: the same bits at every width).
+  // Precomputed from the above at construction (the profiles multiply, never divide, by H + d): 1 / (H + d), and
+  // sigma_u(y +- 1/2) / sigma_u(y) = e^-+decay/(2 (H + d)) where no clamp of xi applies (the lift's top and bottom).
+  double inverse_span = 1.0 / (top + zero_plane);
+  double ratio_top = std::exp(-0.5 * decay * inverse_span), ratio_bottom = std::exp(0.5 * decay * inverse_span);
+
+  // The profiles and their height derivatives at y, from one exponential and one division (the flight's
+  // right-hand side), for double (std::exp) or Lane<W> (the same bits at every width); inv_q2 = 1 / (1 - rho^2).
   template <class T>
   struct LocalOf {
-    T sigma_u, sigma_v, dsigma_u_dy, dsigma_v_dy, correlation, dcorrelation_dy;
+    T sigma_u, sigma_v, dsigma_u_dy, dsigma_v_dy, correlation, dcorrelation_dy, inv_q2;
   };
   using Local = LocalOf<double>;
   template <class T>
@@ -50,16 +55,24 @@ struct OpenChannelTurbulence {
   // sigma_u = intensity_u u* e^-xi for double or Lane<W>.
   template <class T>
   [[gnu::always_inline]] T sigma_u_at(const T& y) const { return intensity_u * shear * rhs_exp(-decay * xi_at(y)); }
-  // sigma_u at ya and yb (the lift's top and bottom): rhs_exp_pair, one division for both in lanes.
+  // sigma_u(y + 1/2) / sigma_u(y) and sigma_u(y - 1/2) / sigma_u(y) (the lift's top and bottom): the constant
+  // ratios, and where a lane's xi is clamped at any of the three heights, e^-decay (xi(y +- 1/2) - xi(y)) for it.
   template <class T>
-  [[gnu::always_inline]] void sigma_u_pair(const T& ya, const T& yb, T& sa, T& sb) const {
-    rhs_exp_pair(T(-decay * xi_at(ya)), T(-decay * xi_at(yb)), sa, sb);
-    sa = intensity_u * shear * sa;
-    sb = intensity_u * shear * sb;
+  [[gnu::always_inline]] void sigma_u_ratios(const T& y, T& ra, T& rb) const {
+    const T ya = y + 0.5, yb = y - 0.5;
+    const auto free = yb + zero_plane >= 1e-3 && (ya + zero_plane) * inverse_span <= 1.0;
+    ra = ratio_top;
+    rb = ratio_bottom;
+    if (all_lanes(free)) return;
+    const T x = xi_at(y);
+    T ea, eb;
+    rhs_exp_pair(T(-decay * (xi_at(ya) - x)), T(-decay * (xi_at(yb) - x)), ea, eb);
+    ra = select(free, ra, ea);
+    rb = select(free, rb, eb);
   }
   // xi(y) for double or Lane<W>.
   template <class T>
-  [[gnu::always_inline]] T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) / (top + zero_plane), T(1.0)); }
+  [[gnu::always_inline]] T xi_at(const T& y) const { return lane_min(lane_max(y + zero_plane, T(1e-3)) * inverse_span, T(1.0)); }
   double sigma_v(double y) const;
   double dsigma_u_dy(double y) const;
   double dsigma_v_dy(double y) const;
@@ -71,16 +84,20 @@ struct OpenChannelTurbulence {
   double sample_interval(double y) const;   // min(tau_eta, T_L / 2)
 };
 
-// rho = -u*^2 S / (sigma_u sigma_v), S = 1 - min(xi, xi_max), so d ln|rho| / dxi = S'/S + 2 decay.
+// rho = -u*^2 S / (sigma_u sigma_v) = -S / A, A = I_u I_v e^2, S = 1 - min(xi, xi_max), so drho/dxi =
+// 1/A (where xi < xi_max) + 2 decay rho. With e = N / D (rhs_exp_fraction), A = G / D^2 for G = I_u I_v N^2 and
+// 1 - rho^2 = H / G^2 for H = G^2 - S^2 D^4 (S^2 / A^2 <= 0.22: no cancellation): one division, 1 / (D G H).
 template <class T>
 inline OpenChannelTurbulence::LocalOf<T> OpenChannelTurbulence::local(const T& y) const {
-  const double span = top + zero_plane;
-  const T x = xi_at(y);
-  const T e = rhs_exp(-decay * x), su = intensity_u * shear * e, sv = intensity_v * shear * e;
-  const T stress = 1.0 - lane_min(x, T(xi_max)), rho = -shear * shear * stress / (su * sv);
-  const T dxi = select(x < 1.0, T(1.0 / span), T(0.0));
-  const T dlog_stress = select(x < xi_max, -1.0 / stress, T(0.0));
-  return {su, sv, -decay * su * dxi, -decay * sv * dxi, rho, rho * (dlog_stress + 2.0 * decay) * dxi};
+  const T x = xi_at(y), stress = 1.0 - lane_min(x, T(xi_max));
+  T n, d;
+  rhs_exp_fraction(T(-decay * x), n, d);
+  const T d2 = d * d, g = (intensity_u * intensity_v) * (n * n), h = g * g - (stress * stress) * (d2 * d2);
+  const T inv = 1.0 / (d * g * h), inv_a = d2 * d * h * inv;  // 1 / A
+  const T e = n * (g * h * inv), su = intensity_u * shear * e, sv = intensity_v * shear * e, rho = -stress * inv_a;
+  const T dxi = select(x < 1.0, T(inverse_span), T(0.0));
+  const T drho_dxi = select(x < xi_max, inv_a, T(0.0)) + 2.0 * decay * rho;
+  return {su, sv, -decay * su * dxi, -decay * sv * dxi, rho, drho_dxi * dxi, d * g * (g * g) * inv};
 }
 
 // The normalised state of the fluid seen: w = v' / sigma_v and the independent streamwise part c.

@@ -32,12 +32,6 @@ template <int W>
   return r;
 }
 template <int W>
-[[gnu::always_inline]] inline bool all_lanes(const LaneMask<W>& c) {
-  std::int64_t r = -1;
-  for (int i = 0; i < W; ++i) r &= c.m[i];
-  return r != 0;
-}
-template <int W>
 [[gnu::always_inline]] inline bool any_lane(const LaneMask<W>& c) {
   std::int64_t r = 0;
   for (int i = 0; i < W; ++i) r |= c.m[i];

@@ -7,7 +7,7 @@
 namespace saltation::flight {
 
 // Wiberg-Smith lift (3/4) C_L (u_r,top^2 - u_r,bottom^2) y, u_r taken at y +- D/2
-// (with turbulence, the fluctuation seen scaled by sigma_u there).
+// (with turbulence, the centre's fluctuation seen scaled by sigma_u there over sigma_u at the centre).
 struct WibergSmithLift : Memoryless {
   static constexpr const char* name = "lift";
   static void select(const Scene& scene, ForceSelection& selection);
@@ -20,7 +20,7 @@ struct WibergSmithLift : Memoryless {
   template <class P, class T>
   [[gnu::always_inline]] void add(const P& p, T&, T& ay) const {
     T top, bottom;
-    streamwise_pair(p.flow, T(p.y + 0.5), T(p.y - 0.5), p.uhat, top, bottom);
+    streamwise_pair(p.flow, p.y, p.u_prime, top, bottom);
     top = top - p.u;
     bottom = bottom - p.u;
     ay += lift * (top * top - bottom * bottom);

@@ -23,7 +23,7 @@ struct Point {
   V urx, ury;   // relative velocity u_f - v_p: the fluid at the centre (with the fluctuation seen) minus the grain
   V dufx = 0.0, dufy = 0.0;  // d u_f/dt along the particle path: v dU/dy + the fluctuation's rate (Basset)
   V afx = 0.0, afy = 0.0;    // Du_f/Dt along the fluid path (Auton): 0 in the steady mean flow
-  V uhat = 0.0;              // normalised streamwise fluctuation u'/sigma_u (turbulent flows)
+  V u_prime = 0.0;           // streamwise fluctuation u' at the centre (turbulent flows; the lift rescales it)
   V t = 0.0;                 // time (a history term's stages measure it from its last step)
 };
 
