@@ -55,8 +55,15 @@ TEST_CASE("turbulence profiles: local's one-division form equals the direct form
                                l.dcorrelation_dy[3], l.inv_q2[3]}};
     const double want[7] = {e.sigma_u, e.sigma_v, e.dsigma_u_dy, e.dsigma_v_dy, e.correlation, e.dcorrelation_dy,
                             e.inv_q2};
-    for (const auto& g : got)
-      for (int i = 0; i < 7; ++i) CHECK(g[i] == Approx(want[i]).epsilon(1e-14).margin(1e-300));
+    // drho/dy = rho (2 - 1/S) / (H + d) cancels near S = 1/2 in either form: its error is relative to the terms.
+    const double stress = 1.0 - std::min(t.xi(y), t.xi_max);
+    const double terms = std::abs(e.correlation) * (2.0 + 1.0 / stress) / (t.top + t.zero_plane);
+    for (const auto& g : got) {
+      for (int i = 0; i < 7; ++i) {
+        if (i != 5) CHECK(g[i] == Approx(want[i]).epsilon(1e-14).margin(1e-300));
+      }
+      CHECK(std::abs(g[5] - want[5]) <= 1e-14 * terms);
+    }
   }
 }
 
