@@ -183,6 +183,12 @@ template <int W>
   n = (d + 2.0 * p) * scale;
 }
 
+// n / d from rhs_exp_fraction's parts and 1 / d: n itself for double (d = 1), so that a caller needing only e^x
+// there (the scalar Langevin update's profiles) makes no division.
+[[gnu::always_inline]] inline double exp_fraction_value(double n, double) { return n; }
+template <int W>
+[[gnu::always_inline]] inline Lane<W> exp_fraction_value(const Lane<W>& n, const Lane<W>& inv_d) { return n * inv_d; }
+
 // Whether a condition holds in every lane (a branch that skips a fallback some lane may need; Basset's series).
 [[gnu::always_inline]] inline bool all_lanes(bool c) { return c; }
 template <int W>

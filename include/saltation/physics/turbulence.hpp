@@ -94,7 +94,7 @@ inline OpenChannelTurbulence::LocalOf<T> OpenChannelTurbulence::local(const T& y
   rhs_exp_fraction(T(-decay * x), n, d);
   const T d2 = d * d, g = (intensity_u * intensity_v) * (n * n), h = g * g - (stress * stress) * (d2 * d2);
   const T inv = 1.0 / (d * g * h), inv_a = d2 * d * h * inv;  // 1 / A
-  const T e = n * (g * h * inv), su = intensity_u * shear * e, sv = intensity_v * shear * e, rho = -stress * inv_a;
+  const T e = exp_fraction_value(n, T(g * h * inv)), su = intensity_u * shear * e, sv = intensity_v * shear * e, rho = -stress * inv_a;
   const T dxi = select(x < 1.0, T(inverse_span), T(0.0));
   const T drho_dxi = select(x < xi_max, inv_a, T(0.0)) + 2.0 * decay * rho;
   return {su, sv, -decay * su * dxi, -decay * sv * dxi, rho, drho_dxi * dxi, d * g * (g * g) * inv};
