@@ -145,6 +145,32 @@ TEST_CASE("fast_log_pair and fast_exp_pair: one division, fast_log's and fast_ex
   CHECK(worst_log <= 1.0);
 }
 
+TEST_CASE("fast_log_reciprocal: ln x within fast_log's bound and 1 / x to 2 ulp from one division, every width",
+          "[numerics][lanes]") {
+  std::mt19937_64 gen(11);
+  std::uniform_real_distribution<double> u(std::log(1e-12), std::log(1e12));
+  double worst_log = 0.0, worst_inv = 0.0;
+  for (int rep = 0; rep < 20000; ++rep) {
+    Lane<8> x8, l8, i8;
+    for (int i = 0; i < 8; ++i) x8[i] = std::exp(u(gen));
+    fast_log_reciprocal(x8, l8, i8);
+    Lane<4> x4, l4, i4;
+    for (int i = 0; i < 4; ++i) x4[i] = x8[i];
+    fast_log_reciprocal(x4, l4, i4);
+    for (int i = 0; i < 8; ++i) {
+      double l, r;
+      fast_log_reciprocal(x8[i], l, r);
+      REQUIRE(std::memcmp(&l8.v[i], &l, sizeof l) == 0);
+      REQUIRE(std::memcmp(&i8.v[i], &r, sizeof r) == 0);
+      if (i < 4) REQUIRE(std::memcmp(&l4.v[i], &l, sizeof l) == 0);
+      worst_log = std::max(worst_log, ulps(l, std::log(x8[i])));
+      worst_inv = std::max(worst_inv, ulps(r, 1.0 / x8[i]));
+    }
+  }
+  CHECK(worst_log <= 1.0);
+  CHECK(worst_inv <= 2.0);
+}
+
 TEST_CASE("fast_log_normal: fast_log's bits for positive normal numbers, finite at 0", "[numerics][lanes]") {
   std::mt19937_64 gen(4);
   std::uniform_real_distribution<double> u(std::log(2.3e-308), std::log(1.7e308));

@@ -89,6 +89,28 @@ TEST_CASE("log law: zero at the zero plane, log slope above, constant above the 
   CHECK(f.gradient(25.0) == 0.0);
 }
 
+TEST_CASE("log law: velocity_gradient in lanes agrees with velocity and gradient, zero at and below the zero plane",
+          "[flow][lanes]") {
+  Scene s = sand();
+  s.flow.depth = 20 * s.sediment.diameter;
+  const LogLawFlow f = make_log_law(s, s.flow.shear_velocity);
+  for (double y = -1.0; y < 22.0; y += 0.0137) {
+    const Lane<4> y4(y);
+    Lane<4> u4, g4;
+    f.velocity_gradient(y4, u4, g4);
+    double u1, g1;
+    f.velocity_gradient(y, u1, g1);
+    CHECK(u1 == f.velocity(y));  // double keeps the separate formulas bit for bit
+    CHECK(g1 == f.gradient(y));
+    CHECK(std::abs(u4[0] - u1) <= 4e-15 * std::max(1.0, std::abs(u1)));
+    CHECK(std::abs(g4[0] - g1) <= 1e-15 * std::abs(g1));
+  }
+  Lane<4> u4, g4;
+  f.velocity_gradient(Lane<4>(-0.25), u4, g4);
+  CHECK(u4[0] == 0.0);
+  CHECK(g4[0] == 0.0);
+}
+
 TEST_CASE("force terms: one selection, with reasons", "[forces]") {
   Scene s = sand();
   auto terms = force_terms(s);

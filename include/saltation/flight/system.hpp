@@ -93,11 +93,16 @@ struct System {
     const V y = s[1], u = s[2], v = s[3];
     if constexpr (is_turbulent_v<FlowT>) {
       const auto f = fluctuation_seen(flow, y, v, t);
-      const V mean_rate = v * flow.gradient(y);
-      return {flow, s.data(), y, u, v, flow.velocity(y) + f.u - u, f.v - v, mean_rate + f.du, f.dv, f.du, f.dv, f.u, t};
+      V uf, dudy;
+      flow.velocity_gradient(y, uf, dudy);
+      const V mean_rate = v * dudy;
+      return {flow, s.data(), y, u, v, uf + f.u - u, f.v - v, mean_rate + f.du, f.dv, f.du, f.dv, f.u, t};
+    } else if constexpr (needs_fluid_acceleration) {
+      V uf, dudy;
+      flow.velocity_gradient(y, uf, dudy);
+      return {flow, s.data(), y, u, v, uf - u, -v, v * dudy, 0.0, 0.0, 0.0, 0.0, t};
     } else {
-      const V mean_rate = needs_fluid_acceleration ? v * flow.gradient(y) : V(0.0);
-      return {flow, s.data(), y, u, v, flow.velocity(y) - u, -v, mean_rate, 0.0, 0.0, 0.0, 0.0, t};
+      return {flow, s.data(), y, u, v, flow.velocity(y) - u, -v, V(0.0), 0.0, 0.0, 0.0, 0.0, t};
     }
   }
   template <class V, std::size_t... I>

@@ -39,6 +39,8 @@ struct TurbulentFlow {
   [[gnu::always_inline]] T velocity(const T& y) const { return mean.velocity(y); }  // the mean part
   template <class T>
   [[gnu::always_inline]] T gradient(const T& y) const { return mean.gradient(y); }
+  template <class T>
+  [[gnu::always_inline]] void velocity_gradient(const T& y, T& u, T& dudy) const { mean.velocity_gradient(y, u, dudy); }
 };
 
 template <class FlowT>

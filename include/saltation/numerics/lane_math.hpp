@@ -142,6 +142,17 @@ template <class T>
   ln_b = log_value(mb, eb, zb, zb * pb * qa * inv);
 }
 
+// ln x and 1 / x for positive normal x below 1e300 with one division, 1 / (q x) (the log law's velocity and
+// gradient); the log within fast_log's ulp bound, not its bits (tests/numerics/test_lane_math.cpp).
+template <class T>
+[[gnu::always_inline]] inline void fast_log_reciprocal(const T& x, T& ln_x, T& inv_x) {
+  T m, e, z, p, q;
+  log_parts(x, m, e, z, p, q);
+  const T inv = 1.0 / (q * x);
+  ln_x = log_value(m, e, z, z * p * x * inv);
+  inv_x = q * inv;
+}
+
 // The log and exp of the right-hand side's formulas: glibc's for double (its table-based log and exp are faster
 // than fast_log and fast_exp one at a time), fast_log and fast_exp for lanes, the same bits at every width.
 // Their arguments are positive normal numbers (rhs_log's are z + z0 and Re^2), so the lanes skip fast_log's

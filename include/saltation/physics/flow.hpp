@@ -19,10 +19,12 @@ struct LogLawFlow {
   double top;         // H / D
   double scale;       // shear * inv_kappa
   double ln_z0, ln_z0_lanes;  // rhs_log(z0) for double and for lanes: exactly the log at z = 0, so u = 0 there
+  double ln_z0_shared;        // the same for velocity_gradient's lanes (fast_log_reciprocal)
 
   LogLawFlow(double shear_, double inv_kappa_, double z0_, double zero_plane_, double top_)
       : shear(shear_), inv_kappa(inv_kappa_), z0(z0_), zero_plane(zero_plane_), top(top_),
-        scale(shear_ * inv_kappa_), ln_z0(rhs_log(z0_)), ln_z0_lanes(fast_log(z0_)) {}
+        scale(shear_ * inv_kappa_), ln_z0(rhs_log(z0_)), ln_z0_lanes(fast_log(z0_)),
+        ln_z0_shared(shared_log(z0_)) {}
 
   template <class T>
   [[gnu::always_inline]] T velocity(const T& y) const {
@@ -42,6 +44,20 @@ struct LogLawFlow {
     const T z = y + zero_plane;
     return select(z > 0.0 && y < top, scale / (z + z0), T(0.0));
   }
+  // velocity and gradient at once: in lanes the log and 1 / (z + z0) share one division (z + z0 is the log's
+  // argument where the gradient is not zero); double keeps the two formulas above, bit for bit.
+  template <class T>
+  [[gnu::always_inline]] void velocity_gradient(const T& y, T& u, T& dudy) const {
+    if constexpr (std::is_same_v<T, double>) {
+      u = velocity(y);
+      dudy = gradient(y);
+    } else {
+      T ln, inv;
+      fast_log_reciprocal(log_argument(y), ln, inv);
+      u = scale * (ln - ln_z0_shared);
+      dudy = select(y + zero_plane > 0.0 && y < top, scale * inv, T(0.0));
+    }
+  }
 
  private:
   template <class T>
@@ -50,6 +66,11 @@ struct LogLawFlow {
   }
   template <class T>
   [[gnu::always_inline]] double ln_z0_of() const { return std::is_same_v<T, double> ? ln_z0 : ln_z0_lanes; }
+  static double shared_log(double x) {
+    double ln, inv;
+    fast_log_reciprocal(x, ln, inv);
+    return ln;
+  }
 };
 
 struct UniformFlow {
@@ -58,6 +79,11 @@ struct UniformFlow {
   T velocity(const T&) const { return T(u); }
   template <class T>
   T gradient(const T&) const { return T(0.0); }
+  template <class T>
+  void velocity_gradient(const T&, T& u_out, T& dudy) const {
+    u_out = T(u);
+    dudy = T(0.0);
+  }
 };
 
 }  // namespace saltation
