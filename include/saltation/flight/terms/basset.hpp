@@ -247,6 +247,12 @@ struct BassetLanes {
   void after_step(int j, const UrAt& relative_velocity, double t0, double t1) {
     basset_detail::basset_after_step(*this, j, relative_velocity, t0, t1);
   }
+  // dv/dt's change when du_f/dt along the particle path jumps by (du, dv) at the start of a lane's step (a fluid
+  // sample): there tau = 0, so derivatives() divides by mass and weighs du_f/dt with the fast modes alone.
+  void add_rate_jump(double du, double dv, double* d) const {
+    d[2] += kappa * kernel.fast * du / mass;
+    d[3] += kappa * kernel.fast * dv / mass;
+  }
 };
 
 }  // namespace saltation::flight
