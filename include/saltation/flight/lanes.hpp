@@ -107,6 +107,7 @@ class LaneFlights {
         if (lanes_[j].active && fails_before_try(j)) active -= end_flight(feeder, j, FlightStatus::StepFailure);
       if (active == 0) break;
       const LaneMask<W> accepted = st_.try_step(sys_);
+      advance_histories(accepted);
       for (int j = 0; j < W; ++j) {
         if (!lanes_[j].active) continue;
         if (!accepted[j]) {
@@ -114,7 +115,6 @@ class LaneFlights {
           continue;
         }
         lanes_[j].tries = 0;
-        advance_history(j);
         if (FlightStatus status{}; events(j, status))
           active -= end_flight(feeder, j, status);
         else
@@ -164,10 +164,12 @@ class LaneFlights {
     rhs(j, x, dx, 0.0);
     if constexpr (Sys::has_history) on_lane_path(j, [&] { sys_.start_lane_history(j, x, dx, 0.0); });
   }
-  void advance_history(int j) {
+  // The active lanes just accepted advance their histories (before their events and fluid samples).
+  void advance_histories(const LaneMask<W>& accepted) {
     if constexpr (Sys::has_history) {
-      const LaneView<St> view{st_, j};
-      on_lane_path(j, [&] { sys_.after_step(view, view.previous_time(), view.current_time(), j); });
+      LaneMask<W> advance;
+      for (int j = 0; j < W; ++j) advance.m[j] = lanes_[j].active && accepted[j] ? -1 : 0;
+      sys_.after_lane_steps(st_, advance);
     }
   }
   template <class F>
