@@ -221,6 +221,12 @@ TEST_CASE("lanes at a fluid sample with Basset: the patched first stage is a ful
     const FluidSample rate_after = path.rate();
     const auto jump = fluctuation_rate_jump(l, {rate_after.w - rate_before.w, rate_after.c - rate_before.c});
     CHECK(std::abs(basset.kappa * mt.params.kernel.fast * jump[0] / basset.mass) > 1e-6 * std::abs(full[2] - before[2]));
+    // The history's du_r/dt at the step start moves with du_f/dt and dv/dt (the full evaluations'), its slope is
+    // forgotten.
+    restart_history_rates(sys, x, t, l, rate_before, rate_after, 0);
+    CHECK(basset.asx[0] == Approx(1.5 + jump[0] - (full[2] - before[2])).epsilon(1e-13));
+    CHECK(basset.asy[0] == Approx(-0.7 + jump[1] - (full[3] - before[3])).epsilon(1e-13));
+    CHECK(basset.quadratic.m[0] == 0);
     for (int i = 0; i < 4; ++i)
       worst = std::max(worst, std::abs(patched[i] - full[i]) / std::max(1.0, std::abs(full[i])));
   }

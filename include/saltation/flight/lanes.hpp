@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "saltation/flight/compose.hpp"
+#include "saltation/flight/fluid_sample.hpp"
 #include "saltation/flight/loop.hpp"
 #include "saltation/numerics/lane_stepper.hpp"
 
@@ -57,38 +58,6 @@ struct LaneView {
   std::uint64_t evaluations() const { return st.evaluations(lane); }
 };
 
-template <class T, class Tuple>
-struct tuple_has : std::false_type {};
-// A history term's part of the jump at a fluid sample, which falls at the start of a step (after_fluid_sample).
-template <class T>
-void add_rate_jump(const T& term, const std::array<double, 2>& jump, double* dx) {
-  if constexpr (T::has_history) term.add_rate_jump(jump[0], jump[1], dx);
-}
-template <class T, class... U>
-struct tuple_has<T, std::tuple<U...>> : std::bool_constant<(std::is_same_v<T, U> || ...)> {};
-
-// The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), the
-// profiles l at x[1] (FluidPath::next's) and the path's rates before and after: the fluctuation seen is continuous
-// at the sample, its rate enters only the added-mass term's Du_f/Dt and a history term's du_f/dt along the
-// particle path, both linearly, so dx changes by those terms' change alone, without an evaluation
-// (tests/flight/test_turbulent_lanes.cpp compares it with one).
-template <class Sys>
-void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t,
-                        const OpenChannelTurbulence::Local& l, const FluidSample& before, const FluidSample& after,
-                        typename Sys::State& dx) {
-  constexpr bool added_mass = tuple_has<FluidAcceleration, decltype(sys.terms)>::value;
-  if constexpr (added_mass || Sys::has_history) {
-    const auto jump = fluctuation_rate_jump(l, {after.w - before.w, after.c - before.c});
-    if constexpr (added_mass) {
-      const Point<TurbulentFlow> p{sys.flow, x.data(), x[1], x[2], x[3], 0.0, 0.0, 0.0, 0.0, jump[0], jump[1], 0.0, t};
-      double ax = 0.0, ay = 0.0;
-      std::get<FluidAcceleration>(sys.terms).add(p, ax, ay);
-      dx[2] += ax * sys.inv_mass;
-      dx[3] += ay * sys.inv_mass;
-    }
-    std::apply([&](const auto&... term) { (add_rate_jump(term, jump, dx.data()), ...); }, sys.terms);
-  }
-}
 template <int W, class Sys>
 class LaneFlights {
  public:
@@ -200,6 +169,7 @@ class LaneFlights {
         typename Sys::State dx = st_.derivative(j);
         after_fluid_sample(sys_, x, t, l, before, after, dx);
         st_.set_derivative(j, dx);
+        restart_history_rates(sys_, x, t, l, before, after, j);
       }
       st_.limit_next_step(j, path.t_to - t);
     }

@@ -93,6 +93,21 @@ template <class H, class P, class V>
   d[3] = (h.mass * d[3] + h.kappa * (hy + f * p.dufy)) / m;
 }
 
+// Grain j's du_r/dt at its step start moved by (dax, day) (a fluid sample); its slope there is unknown.
+template <class H>
+void basset_restart_rate(H& h, int j, double dax, double day) {
+  lane_at(h.asx, j) += dax;
+  lane_at(h.asy, j) += day;
+  set_lane(h.quadratic, j, false);
+}
+// dv/dt's change when du_f/dt along the particle path jumps by (du, dv) at the start of a step (a fluid sample):
+// there tau = 0, so basset_derivatives() divides by mass and weighs du_f/dt with the fast modes alone.
+template <class H>
+void basset_add_rate_jump(const H& h, double du, double dv, double* d) {
+  d[2] += h.kappa * h.kernel.fast * du / h.mass;
+  d[3] += h.kappa * h.kernel.fast * dv / h.mass;
+}
+
 // Grain j's history started afresh at the scalar point p (takeoff, grain collision): modes zero, reference = u_r.
 template <class H, class P>
 void basset_reset(H& h, int j, const P& p) {
@@ -164,6 +179,10 @@ struct BassetHistory {
   void started(const P& p, const double* d) {
     basset_detail::basset_started(*this, 0, p, d);
   }
+  // At a fluid sample at the start of a step (flight/fluid_sample.hpp): dv/dt's change from du_f/dt's jump
+  // (du, dv), and du_r/dt's jump (dax, day).
+  void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
+  void restart_rate(double dax, double day) { basset_detail::basset_restart_rate(*this, 0, dax, day); }
   // After an accepted step [t0, t1]: the modes advanced exactly along the step's dense output.
   template <class UrAt>
   void after_step(const UrAt& relative_velocity, double t0, double t1) {
@@ -250,12 +269,9 @@ struct BassetLanes {
     ur_end_x = select(accepted, urx.back(), ur_end_x);
     ur_end_y = select(accepted, ury.back(), ur_end_y);
   }
-  // dv/dt's change when du_f/dt along the particle path jumps by (du, dv) at the start of a lane's step (a fluid
-  // sample): there tau = 0, so derivatives() divides by mass and weighs du_f/dt with the fast modes alone.
-  void add_rate_jump(double du, double dv, double* d) const {
-    d[2] += kappa * kernel.fast * du / mass;
-    d[3] += kappa * kernel.fast * dv / mass;
-  }
+  // At a fluid sample (flight/fluid_sample.hpp): as BassetHistory's.
+  void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
+  void restart_rate(int j, double dax, double day) { basset_detail::basset_restart_rate(*this, j, dax, day); }
 };
 
 }  // namespace saltation::flight
