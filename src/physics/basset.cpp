@@ -78,67 +78,18 @@ double basset_step_response(const BassetKernel& k, double t) {
   return sum;
 }
 
-namespace {
-// m_p = int_0^1 exp(-mu s) s^p ds, p = 0..3, from e = exp(-mu): for mu < 1, m_3 by its series and the stable
-// downward recurrence m_{p-1} = (mu m_p + e) / p; otherwise the stable upward one m_p = (p m_{p-1} - e) / mu.
-std::array<double, 4> exp_moments(double mu, double inv_mu, double e) {
-  std::array<double, 4> m{};
-  if (mu < 1.0) {
-    // m_3 = sum_i (-mu)^i / (i! (i + 4)); 18 terms leave < 1e-17 for mu < 1.
-    static constexpr auto coefficients = [] {
-      std::array<double, 18> c{};
-      double factorial = 1.0;
-      for (std::size_t i = 0; i < c.size(); ++i) {
-        if (i > 0) factorial *= static_cast<double>(i);
-        c[i] = 1.0 / (factorial * static_cast<double>(i + 4));
-      }
-      return c;
-    }();
-    double sum = 0.0;  // as many terms as mu needs
-    for (std::size_t i = mu < 1e-3 ? 6 : mu < 0.1 ? 10 : coefficients.size(); i-- > 0;) sum = sum * -mu + coefficients[i];
-    m[3] = sum;
-    for (int p = 3; p > 0; --p) m[p - 1] = (mu * m[p] + e) / p;
-    return m;
-  }
-  m[0] = (1.0 - e) * inv_mu;
-  for (int p = 1; p < 4; ++p) m[p] = (p * m[p - 1] - e) * inv_mu;
-  return m;
-}
-
-// Maps the values at history_nodes to the coefficients c_m of q(s) = dp/dtheta at theta = 1 - s, in powers of s.
-using DerivativeMap = std::array<std::array<double, 5>, 4>;
-DerivativeMap derivative_map() {
-  Eigen::Matrix<double, 5, 5> V;  // P(s) = p(1 - s) in monomials of s, at the nodes
-  for (int j = 0; j < 5; ++j)
-    for (int m = 0; m < 5; ++m) V(j, m) = std::pow(1.0 - history_nodes[j], m);
-  const Eigen::Matrix<double, 5, 5> Vinv = V.inverse();
-  DerivativeMap d{};
-  for (int m = 0; m < 4; ++m)
-    for (int j = 0; j < 5; ++j) d[m][j] = -(m + 1) * Vinv(m + 1, j);  // q = -dP/ds
-  return d;
-}
-
-std::array<double, 4> derivative_coefficients(const std::array<double, 5>& values) {
-  static const DerivativeMap map = derivative_map();
-  std::array<double, 4> c{};
-  for (int m = 0; m < 4; ++m)
-    for (int j = 0; j < 5; ++j) c[m] += map[m][j] * values[j];
-  return c;
-}
-}  // namespace
-
-std::array<double, 4> advance_modes(const BassetKernel& k, double h, const std::array<double, 5>& urx,
-                                    const std::array<double, 5>& ury, ModeHistory& z) {
-  const auto cx = derivative_coefficients(urx), cy = derivative_coefficients(ury);
-  const double inv_h = 1.0 / h;
-  double decay = std::exp(-k.rate[BassetKernel::modes - 1] * h);  // rates halve: squared mode to mode
-  for (std::size_t i = BassetKernel::modes; i-- > 0;) {
-    if (i + 1 < BassetKernel::modes) decay *= decay;
-    const auto m = exp_moments(k.rate[i] * h, k.inv_rate[i] * inv_h, decay);
-    z.x[i] = decay * z.x[i] + cx[0] * m[0] + cx[1] * m[1] + cx[2] * m[2] + cx[3] * m[3];
-    z.y[i] = decay * z.y[i] + cy[0] * m[0] + cy[1] * m[1] + cy[2] * m[2] + cy[3] * m[3];
-  }
-  return {cx[0] * inv_h, cy[0] * inv_h, -cx[1] * inv_h * inv_h, -cy[1] * inv_h * inv_h};  // d/dtheta = -d/ds
+const HistoryDerivativeMap& history_derivative_map() {
+  static const HistoryDerivativeMap map = [] {
+    Eigen::Matrix<double, 5, 5> V;  // P(s) = p(1 - s) in monomials of s, at the nodes
+    for (int j = 0; j < 5; ++j)
+      for (int m = 0; m < 5; ++m) V(j, m) = std::pow(1.0 - history_nodes[j], m);
+    const Eigen::Matrix<double, 5, 5> Vinv = V.inverse();
+    HistoryDerivativeMap d{};
+    for (int m = 0; m < 4; ++m)
+      for (int j = 0; j < 5; ++j) d[m][j] = -(m + 1) * Vinv(m + 1, j);  // q = -dP/ds
+    return d;
+  }();
+  return map;
 }
 
 }  // namespace saltation

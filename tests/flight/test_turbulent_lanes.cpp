@@ -170,3 +170,66 @@ TEST_CASE("lanes at a fluid sample: the patched first stage is a full evaluation
   INFO("worst relative difference " << worst);
   CHECK(worst <= 1e-15);
 }
+
+TEST_CASE("lanes at a fluid sample with Basset: the patched first stage is a full evaluation to 1e-14",
+          "[flight][turbulence][lanes][basset]") {
+  Fixture fx;
+  fx.scene.forces.basset = BassetMode::On;
+  using Turb = System<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration, BassetHistory>;
+  using Lanes = LaneSystem<Turb, 1>::type;
+  const FlightSetup mt = make_flight_setup(fx.scene);
+  REQUIRE(mt.params.basset != 0.0);
+  REQUIRE(mt.params.kernel.fast != 0.0);
+  Engine engine = make_stream(13, 0);
+  double worst = 0.0;
+  for (int j = 0; j < kLanes; ++j) {
+    FluidPath path = fx.paths[j];
+    path.from = {0.75 - 0.25 * j, 0.5};  // dyadic, as above
+    path.to = {-0.5, 0.25 * j - 1.0};
+    LaneFluidPaths lane_paths;
+    lane_paths.load(0, path);
+    TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &path, &lane_paths};
+    Lanes sys{Turb(mt, flow)};
+    sys.flow.lanes = &lane_paths;
+    const double t = path.t_to;
+    // A history with modes and rates of its own whose step starts at the sample (tau = 0 there).
+    auto& basset = std::get<BassetLanes<1>>(sys.terms);
+    basset.t_start = t;
+    for (std::size_t k = 0; k < BassetKernel::modes; ++k) {
+      basset.wz.x[k] = 0.01 * static_cast<double>(k) - 0.05;
+      basset.wz.y[k] = 0.02 - 0.003 * static_cast<double>(k);
+    }
+    basset.asx = 1.5, basset.asy = -0.7, basset.adx = 3.0, basset.ady = 2.0, basset.ur0x = 0.4, basset.ur0y = -0.1;
+    basset.quadratic.m[0] = -1;
+    const Turb::State x{3.0, fx.y[j], 4.0 - 0.5 * j, fx.v[j]};
+    auto evaluate = [&] {
+      Lanes::State out{};
+      std::array<Lane<1>, 4> xl, dl;
+      for (int i = 0; i < 4; ++i) xl[i] = x[i];
+      sys(xl, dl, Lane<1>(t));
+      for (int i = 0; i < 4; ++i) out[i] = dl[i][0];
+      return out;
+    };
+    const Lanes::State before = evaluate();
+    const FluidSample rate_before = path.rate();
+    const OpenChannelTurbulence::Local l = path.next(fx.turbulence, x[1], engine);
+    lane_paths.load(0, path);
+    const Lanes::State full = evaluate();
+    Lanes::State patched = before;
+    after_fluid_sample(sys, x, t, l, rate_before, path.rate(), patched);
+    CHECK(full[2] != before[2]);  // the sample changes the acceleration, and the history's part is material:
+    const FluidSample rate_after = path.rate();
+    const auto jump = fluctuation_rate_jump(l, {rate_after.w - rate_before.w, rate_after.c - rate_before.c});
+    CHECK(std::abs(basset.kappa * mt.params.kernel.fast * jump[0] / basset.mass) > 1e-6 * std::abs(full[2] - before[2]));
+    // The history's du_r/dt at the step start moves with du_f/dt and dv/dt (the full evaluations'), its slope is
+    // forgotten.
+    restart_history_rates(sys, x, t, l, rate_before, rate_after, 0);
+    CHECK(basset.asx[0] == Approx(1.5 + jump[0] - (full[2] - before[2])).epsilon(1e-13));
+    CHECK(basset.asy[0] == Approx(-0.7 + jump[1] - (full[3] - before[3])).epsilon(1e-13));
+    CHECK(basset.quadratic.m[0] == 0);
+    for (int i = 0; i < 4; ++i)
+      worst = std::max(worst, std::abs(patched[i] - full[i]) / std::max(1.0, std::abs(full[i])));
+  }
+  INFO("worst relative difference " << worst);
+  CHECK(worst <= 1e-14);  // a few ulps: the full evaluation divides the sum of a dozen terms by the mass
+}

@@ -13,6 +13,7 @@
 #include <type_traits>
 
 #include "saltation/flight/compose.hpp"
+#include "saltation/flight/fluid_sample.hpp"
 #include "saltation/flight/loop.hpp"
 #include "saltation/numerics/lane_stepper.hpp"
 
@@ -57,31 +58,6 @@ struct LaneView {
   std::uint64_t evaluations() const { return st.evaluations(lane); }
 };
 
-template <class T, class Tuple>
-struct tuple_has : std::false_type {};
-template <class T, class... U>
-struct tuple_has<T, std::tuple<U...>> : std::bool_constant<(std::is_same_v<T, U> || ...)> {};
-
-// The right-hand side just after a fluid sample at (x, t) from dx, the one just before (the FSAL stage), the
-// profiles l at x[1] (FluidPath::next's) and the path's rates before and after: the fluctuation seen is continuous
-// at the sample, its rate enters only the added-mass term's Du_f/Dt (memoryless systems: Basset's d u_f/dt does
-// not fly in lanes), and linearly, so dx changes by that term's change alone, without an evaluation
-// (tests/flight/test_turbulent_lanes.cpp compares it with one).
-template <class Sys>
-void after_fluid_sample(const Sys& sys, const typename Sys::State& x, double t,
-                        const OpenChannelTurbulence::Local& l, const FluidSample& before, const FluidSample& after,
-                        typename Sys::State& dx) {
-  static_assert(!Sys::has_history, "a history term sees the rate along the particle path too");
-  if constexpr (tuple_has<FluidAcceleration, decltype(sys.terms)>::value) {
-    const auto jump = fluctuation_rate_jump(l, {after.w - before.w, after.c - before.c});
-    const Point<TurbulentFlow> p{sys.flow, x.data(), x[1], x[2], x[3], 0.0, 0.0, 0.0, 0.0, jump[0], jump[1], 0.0, t};
-    double ax = 0.0, ay = 0.0;
-    std::get<FluidAcceleration>(sys.terms).add(p, ax, ay);
-    dx[2] += ax * sys.inv_mass;
-    dx[3] += ay * sys.inv_mass;
-  }
-}
-
 template <int W, class Sys>
 class LaneFlights {
  public:
@@ -100,6 +76,7 @@ class LaneFlights {
         if (lanes_[j].active && fails_before_try(j)) active -= end_flight(feeder, j, FlightStatus::StepFailure);
       if (active == 0) break;
       const LaneMask<W> accepted = st_.try_step(sys_);
+      advance_histories(accepted);
       for (int j = 0; j < W; ++j) {
         if (!lanes_[j].active) continue;
         if (!accepted[j]) {
@@ -107,7 +84,6 @@ class LaneFlights {
           continue;
         }
         lanes_[j].tries = 0;
-        advance_history(j);
         if (FlightStatus status{}; events(j, status))
           active -= end_flight(feeder, j, status);
         else
@@ -150,18 +126,19 @@ class LaneFlights {
 
   // Lane j's history (terms with history: their lane variants) restarted at the takeoff x, and advanced after
   // its accepted step, as SaltationModel's loop does; scalar evaluations of lane j on its own fluid path.
-  void reset_history(int j, const typename Sys::State& x) {
-    if constexpr (Sys::has_history) {
-      on_lane_path(j, [&] { sys_.reset_lane_history(j, x, 0.0); });
-      typename Sys::State dx;
-      lane_rhs(j, x, dx, 0.0);
-      on_lane_path(j, [&] { sys_.start_lane_history(j, x, dx, 0.0); });
-    }
+  // dx: the right-hand side at the takeoff, which the restarted history leaves as it is (its modes are zero,
+  // u_r is its reference and tau = 0), so that the stepper starts from it without a second evaluation.
+  void reset_history(int j, const typename Sys::State& x, typename Sys::State& dx) {
+    if constexpr (Sys::has_history) on_lane_path(j, [&] { sys_.reset_lane_history(j, x, 0.0); });
+    rhs(j, x, dx, 0.0);
+    if constexpr (Sys::has_history) on_lane_path(j, [&] { sys_.start_lane_history(j, x, dx, 0.0); });
   }
-  void advance_history(int j) {
+  // The active lanes just accepted advance their histories (before their events and fluid samples).
+  void advance_histories(const LaneMask<W>& accepted) {
     if constexpr (Sys::has_history) {
-      const LaneView<St> view{st_, j};
-      on_lane_path(j, [&] { sys_.after_step(view, view.previous_time(), view.current_time(), j); });
+      LaneMask<W> advance;
+      for (int j = 0; j < W; ++j) advance.m[j] = lanes_[j].active && accepted[j] ? -1 : 0;
+      sys_.after_lane_steps(st_, advance);
     }
   }
   template <class F>
@@ -190,21 +167,12 @@ class LaneFlights {
         lane_paths_.load(j, path, after);
         ++lanes_[j].f.fluid_samples;
         typename Sys::State dx = st_.derivative(j);
-        if constexpr (Sys::has_history) {  // a history term's rate along the particle path: evaluate afresh
-          rhs(j, x, dx, t);
-          ++lanes_[j].f.rhs_evaluations;
-        } else {
-          after_fluid_sample(sys_, x, t, l, before, after, dx);
-        }
+        after_fluid_sample(sys_, x, t, l, before, after, dx);
         st_.set_derivative(j, dx);
+        restart_history_rates(sys_, x, t, l, before, after, j);
       }
       st_.limit_next_step(j, path.t_to - t);
     }
-  }
-  void restart(int j, const typename Sys::State& x, double t, double h) {
-    typename Sys::State dx;
-    rhs(j, x, dx, t);
-    st_.start_lane(j, x, dx, t, h);
   }
 
   // The scalar loop's step failures: max_steps accepted steps, a step size underflow, 100 rejections in a row.
@@ -267,8 +235,9 @@ class LaneFlights {
       start_hop(flow, paths_[j], *job.engine);
       lane_paths_.load(j, paths_[j]);
     }
-    reset_history(j, x);
-    restart(j, x, 0.0, takeoff_step(m_, x[2], x[3]));
+    typename Sys::State dx;
+    reset_history(j, x, dx);
+    st_.start_lane(j, x, dx, 0.0, takeoff_step(m_, x[2], x[3]));
     if constexpr (kTurbulent) st_.limit_next_step(j, paths_[j].t_to - 0.0);
     return 1;
   }

@@ -11,6 +11,7 @@
 #include <boost/random/exponential_distribution.hpp>
 
 #include "saltation/core/progress.hpp"
+#include "saltation/flight/fluid_sample.hpp"
 #include "saltation/flight/model.hpp"
 #include "saltation/flight/setup.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
@@ -354,7 +355,10 @@ void FluidClock<TurbulentFlow>::after_step(const FlightSetup& m, Sys& sys, Stepp
   FluidPath& path = *flow.path;
   const double t = st.current_time();
   if (t >= path.t_to - 1e-12 * std::max(1.0, path.t_to)) {  // the step was limited to end on the sample
-    path.next(flow.turbulence, st.state()[1], engine);
+    const typename Sys::State x = st.state();
+    const FluidSample before = path.rate();
+    const OpenChannelTurbulence::Local l = path.next(flow.turbulence, x[1], engine);
+    restart_history_rates(sys, x, t, l, before, path.rate());
     ++f.fluid_samples;
     f.rhs_evaluations += st.evaluations();
     const double h = std::max(t - st.previous_time(), 1e-6);

@@ -58,17 +58,30 @@ struct System {
 
   // After each accepted step [t0, t1] (flight/loop.hpp): histories kept outside the state advance along the
   // step's dense output of the relative velocity (with the fluctuation seen, for turbulent flows).
-  // With `lane` (a lane variant's lane j): that lane's history, st its dense output (flight/lanes.hpp).
-  template <class Stepper, class... Lane>
-  void after_step(const Stepper& st, double t0, double t1, Lane... lane) {
+  template <class Stepper>
+  void after_step(const Stepper& st, double t0, double t1) {
     if constexpr (has_history) {
       const auto relative_velocity = [&](double t) {
         State s{};
         for (std::size_t i = 0; i < N; ++i) s[i] = st.dense(t, i);
-        const Point<FlowT> p = point(s, t);
-        return std::array<double, 2>{p.urx, p.ury};
+        return relative_velocity_at(s, t);
       };
-      each_history_term([&](auto& term) { term.after_step(lane..., relative_velocity, t0, t1); });
+      each_history_term([&](auto& term) { term.after_step(relative_velocity, t0, t1); });
+    }
+  }
+  // The same for the lanes (flight/lanes.hpp: lane variants, all lanes at once): the lanes `accepted` advance
+  // over their steps of the lane stepper st, the others keep their histories.
+  template <class LaneStepper, class Mask>
+  void after_lane_steps(const LaneStepper& st, const Mask& accepted) {
+    if constexpr (has_history) {
+      using L = typename LaneStepper::L;
+      const auto relative_velocity = [&](const L& t) {
+        typename LaneStepper::State s;
+        st.dense_lanes(t, s);
+        return relative_velocity_at(s, t);
+      };
+      each_history_term(
+          [&](auto& term) { term.after_steps(accepted, relative_velocity, st.previous_times(), st.current_times()); });
     }
   }
 
@@ -104,6 +117,11 @@ struct System {
     } else {
       return {flow, s.data(), y, u, v, flow.velocity(y) - u, -v, V(0.0), 0.0, 0.0, 0.0, 0.0, t};
     }
+  }
+  template <class V>
+  [[gnu::always_inline]] std::array<V, 2> relative_velocity_at(const std::array<V, N>& s, V t) const {
+    const Point<FlowT, V> p = point(s, t);
+    return {p.urx, p.ury};
   }
   template <class V, std::size_t... I>
   [[gnu::always_inline]] void add_terms(const Point<FlowT, V>& p, V& ax, V& ay, std::index_sequence<I...>) const {

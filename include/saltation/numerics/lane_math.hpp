@@ -208,5 +208,13 @@ template <int W>
   for (int i = 0; i < W; ++i) r &= c.m[i];
   return r != 0;
 }
+// Whether it holds in some lane (a branch that no lane needs is skipped).
+[[gnu::always_inline]] inline bool any_lane(bool c) { return c; }
+template <int W>
+[[gnu::always_inline]] inline bool any_lane(const LaneMask<W>& c) {
+  std::int64_t r = 0;
+  for (int i = 0; i < W; ++i) r |= c.m[i];
+  return r != 0;
+}
 
 }  // namespace saltation

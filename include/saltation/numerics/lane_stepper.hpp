@@ -116,6 +116,16 @@ class LaneDormandPrince {
     const double th = (t - t_old_[j]) / (t_[j] - t_old_[j]), th1 = 1.0 - th;
     return r1_[i][j] + th * (r2_[i][j] + th1 * (r3_[i][j] + th * (r4_[i][j] + th1 * r5_[i][j])));
   }
+  // Every lane's dense output at its own time t (a lane's polynomial built first where dense() would build it):
+  // the same operations as dense(), so the same bits.
+  void dense_lanes(const L& t, State& s) const {
+    for (int j = 0; j < W; ++j)
+      if (fresh_.m[j]) build_dense(j, stages_[cur_]);
+    const L th = (t - t_old_) / (t_ - t_old_), th1 = 1.0 - th;
+    for (std::size_t i = 0; i < N; ++i) s[i] = r1_[i] + th * (r2_[i] + th1 * (r3_[i] + th * (r4_[i] + th1 * r5_[i])));
+  }
+  const L& previous_times() const { return t_old_; }
+  const L& current_times() const { return t_; }
   // Lane j's component i of the dense output as a polynomial in th = (t - previous_time(j)) / (its step).
   Polynomial<4> dense_poly(int j, std::size_t i) const {
     if (fresh_.m[j]) build_dense(j, stages_[cur_]);

@@ -15,9 +15,6 @@ namespace basset_detail {
 inline double& lane_at(double& x, int) { return x; }
 template <int W>
 double& lane_at(Lane<W>& x, int j) { return x[j]; }
-inline ModeHistory& lane_at(ModeHistory& z, int) { return z; }
-template <std::size_t W>
-ModeHistory& lane_at(std::array<ModeHistory, W>& z, int j) { return z[j]; }
 inline void set_lane(bool& q, int, bool value) { q = value; }
 template <int W>
 void set_lane(LaneMask<W>& q, int j, bool value) { q.m[j] = value ? -1 : 0; }
@@ -30,12 +27,6 @@ template <int W>
   Lane<W> r;
   for (int i = 0; i < W; ++i) r.v[i] = from_bits((bits_of(a.v[i]) & c.m[i]) | (bits_of(b.v[i]) & ~c.m[i]));
   return r;
-}
-template <int W>
-[[gnu::always_inline]] inline bool any_lane(const LaneMask<W>& c) {
-  std::int64_t r = 0;
-  for (int i = 0; i < W; ++i) r |= c.m[i];
-  return r != 0;
 }
 
 // phi, b1, b2 = int_0^tau e^{-lambda s} ((tau - s)/tau)^n ds, n = 0, 1, 2, over 1/lambda: with g = 1 - e,
@@ -102,13 +93,28 @@ template <class H, class P, class V>
   d[3] = (h.mass * d[3] + h.kappa * (hy + f * p.dufy)) / m;
 }
 
+// Grain j's du_r/dt at its step start moved by (dax, day) (a fluid sample); its slope there is unknown.
+template <class H>
+void basset_restart_rate(H& h, int j, double dax, double day) {
+  lane_at(h.asx, j) += dax;
+  lane_at(h.asy, j) += day;
+  set_lane(h.quadratic, j, false);
+}
+// dv/dt's change when du_f/dt along the particle path jumps by (du, dv) at the start of a step (a fluid sample):
+// there tau = 0, so basset_derivatives() divides by mass and weighs du_f/dt with the fast modes alone.
+template <class H>
+void basset_add_rate_jump(const H& h, double du, double dv, double* d) {
+  d[2] += h.kappa * h.kernel.fast * du / h.mass;
+  d[3] += h.kappa * h.kernel.fast * dv / h.mass;
+}
+
 // Grain j's history started afresh at the scalar point p (takeoff, grain collision): modes zero, reference = u_r.
 template <class H, class P>
 void basset_reset(H& h, int j, const P& p) {
   lane_at(h.ur0x, j) = p.urx;
   lane_at(h.ur0y, j) = p.ury;
-  lane_at(h.z, j) = ModeHistory{};
-  for (std::size_t k = 0; k < BassetKernel::modes; ++k) lane_at(h.wz.x[k], j) = lane_at(h.wz.y[k], j) = 0.0;
+  for (std::size_t k = 0; k < BassetKernel::modes; ++k)
+    lane_at(h.z.x[k], j) = lane_at(h.z.y[k], j) = lane_at(h.wz.x[k], j) = lane_at(h.wz.y[k], j) = 0.0;
   lane_at(h.t_start, j) = p.t;
   lane_at(h.adx, j) = lane_at(h.ady, j) = 0.0;
   set_lane(h.quadratic, j, false);
@@ -119,30 +125,6 @@ template <class H, class P>
 void basset_started(H& h, int j, const P& p, const double* d) {
   lane_at(h.asx, j) = p.dufx - d[2];
   lane_at(h.asy, j) = p.dufy - d[3];
-}
-// Grain j's modes advanced exactly over its accepted step [t0, t1] along the step's dense output.
-template <class H, class UrAt>
-void basset_after_step(H& h, int j, const UrAt& relative_velocity, double t0, double t1) {
-  std::array<double, 5> urx{lane_at(h.ur_end_x, j)}, ury{lane_at(h.ur_end_y, j)};
-  for (std::size_t i = 1; i < urx.size(); ++i) {
-    const auto ur = relative_velocity(t0 + (t1 - t0) * history_nodes[i]);
-    urx[i] = ur[0];
-    ury[i] = ur[1];
-  }
-  ModeHistory& z = lane_at(h.z, j);
-  const auto a = advance_modes(h.kernel, t1 - t0, urx, ury, z);
-  for (std::size_t k = 0; k < BassetKernel::modes; ++k) {
-    lane_at(h.wz.x[k], j) = h.kernel.weight[k] * z.x[k];
-    lane_at(h.wz.y[k], j) = h.kernel.weight[k] * z.y[k];
-  }
-  lane_at(h.asx, j) = a[0];
-  lane_at(h.asy, j) = a[1];
-  lane_at(h.adx, j) = a[2];
-  lane_at(h.ady, j) = a[3];
-  set_lane(h.quadratic, j, true);
-  lane_at(h.t_start, j) = t1;
-  lane_at(h.ur_end_x, j) = urx.back();
-  lane_at(h.ur_end_y, j) = ury.back();
 }
 }  // namespace basset_detail
 
@@ -197,10 +179,29 @@ struct BassetHistory {
   void started(const P& p, const double* d) {
     basset_detail::basset_started(*this, 0, p, d);
   }
+  // At a fluid sample at the start of a step (flight/fluid_sample.hpp): dv/dt's change from du_f/dt's jump
+  // (du, dv), and du_r/dt's jump (dax, day).
+  void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
+  void restart_rate(double dax, double day) { basset_detail::basset_restart_rate(*this, 0, dax, day); }
   // After an accepted step [t0, t1]: the modes advanced exactly along the step's dense output.
   template <class UrAt>
   void after_step(const UrAt& relative_velocity, double t0, double t1) {
-    basset_detail::basset_after_step(*this, 0, relative_velocity, t0, t1);
+    std::array<double, 5> urx{ur_end_x}, ury{ur_end_y};
+    for (std::size_t i = 1; i < urx.size(); ++i) {
+      const auto ur = relative_velocity(t0 + (t1 - t0) * history_nodes[i]);
+      urx[i] = ur[0];
+      ury[i] = ur[1];
+    }
+    const auto a = advance_modes(kernel, t1 - t0, urx, ury, z);
+    for (std::size_t k = 0; k < modes; ++k) {
+      wz.x[k] = kernel.weight[k] * z.x[k];
+      wz.y[k] = kernel.weight[k] * z.y[k];
+    }
+    asx = a[0], asy = a[1], adx = a[2], ady = a[3];
+    quadratic = true;
+    t_start = t1;
+    ur_end_x = urx.back();
+    ur_end_y = ury.back();
   }
 };
 
@@ -219,10 +220,10 @@ struct BassetLanes {
   BassetKernel kernel;
   std::array<double, modes> w_r;
   L t_start = 0.0;
-  struct {
+  struct Modes {
     std::array<L, modes> x{}, y{};
-  } wz;  // w_k z_k of every lane
-  std::array<ModeHistory, W> z{};
+  };
+  Modes z, wz;  // z_k and w_k z_k of every lane
   L asx = 0.0, asy = 0.0, adx = 0.0, ady = 0.0;
   LaneMask<W> quadratic{};
   L ur0x = 0.0, ur0y = 0.0, ur_end_x = 0.0, ur_end_y = 0.0;
@@ -243,10 +244,34 @@ struct BassetLanes {
   void started(int j, const P& p, const double* d) {
     basset_detail::basset_started(*this, j, p, d);
   }
+  // The accepted lanes' modes advanced exactly over their steps [t0, t1] along the dense output of u_r
+  // (ur_at(Lane<W> t)), all lanes at once: BassetHistory::after_step's formulas; the other lanes keep theirs.
   template <class UrAt>
-  void after_step(int j, const UrAt& relative_velocity, double t0, double t1) {
-    basset_detail::basset_after_step(*this, j, relative_velocity, t0, t1);
+  void after_steps(const LaneMask<W>& accepted, const UrAt& ur_at, const L& t0, const L& t1) {
+    std::array<L, 5> urx{ur_end_x}, ury{ur_end_y};
+    for (std::size_t i = 1; i < urx.size(); ++i) {
+      const auto ur = ur_at(t0 + (t1 - t0) * history_nodes[i]);
+      urx[i] = ur[0];
+      ury[i] = ur[1];
+    }
+    Modes next = z;
+    const auto a = advance_modes(kernel, L(t1 - t0), urx, ury, next.x, next.y);
+    for (std::size_t k = 0; k < modes; ++k) {
+      z.x[k] = select(accepted, next.x[k], z.x[k]);
+      z.y[k] = select(accepted, next.y[k], z.y[k]);
+      wz.x[k] = select(accepted, kernel.weight[k] * next.x[k], wz.x[k]);
+      wz.y[k] = select(accepted, kernel.weight[k] * next.y[k], wz.y[k]);
+    }
+    asx = select(accepted, a[0], asx), asy = select(accepted, a[1], asy);
+    adx = select(accepted, a[2], adx), ady = select(accepted, a[3], ady);
+    for (int j = 0; j < W; ++j) quadratic.m[j] |= accepted.m[j];
+    t_start = select(accepted, t1, t_start);
+    ur_end_x = select(accepted, urx.back(), ur_end_x);
+    ur_end_y = select(accepted, ury.back(), ur_end_y);
   }
+  // At a fluid sample (flight/fluid_sample.hpp): as BassetHistory's.
+  void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
+  void restart_rate(int j, double dax, double day) { basset_detail::basset_restart_rate(*this, j, dax, day); }
 };
 
 }  // namespace saltation::flight
