@@ -13,7 +13,9 @@ cmake --build build -j"$jobs"
 (cd build && ctest --output-on-failure -j"$jobs")
 PYTHONPATH=analysis SALTATION_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q analysis/tests
 
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTATION_SANITIZE=ON -DSALTATION_WERROR=ON
+# Benchmarks off: no test runs them, and they were a tenth of the sanitizer build's CPU time.
+cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTATION_SANITIZE=ON -DSALTATION_WERROR=ON \
+      -DSALTATION_BUILD_BENCHMARKS=OFF
 cmake --build build-sanitize -j"$jobs"
 (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$jobs")
 

@@ -44,6 +44,15 @@ struct WorkDir : TempDir {
 
 const std::string kSmall = " --grains 20 --hops 10 --set ensemble.burn_in=2 ";
 
+// Starts `command` in the background of an empty directory, waits (at most 2 min) until it has opened its
+// temporary output, then sends SIG`signal` and prints "exit=N". Only then is its InterruptGuard installed:
+// sh starts a background job with SIGINT ignored, so an earlier SIGINT would be lost (under ASan, reaching
+// the guard takes about 1 s).
+std::string interrupt_once_started(const std::string& command, const std::string& signal) {
+  return command + " & pid=$!; for _ in $(seq 1200); do [ -n \"$(ls -A)\" ] && break; sleep 0.1; done; kill -" +
+         signal + " $pid; wait $pid; echo exit=$?";
+}
+
 }  // namespace
 
 TEST_CASE("saltation run: 1 and 2 threads write identical statistics, --json summary", "[cli][run]") {
@@ -127,9 +136,7 @@ TEST_CASE("saltation run: SIGINT or SIGTERM stops the run, exit non-zero, no fil
   WorkDir dir("run-interrupt");
   for (const char* signal : {"INT", "TERM"}) {
     // Long enough (~minutes) that it is surely still running when the signal arrives.
-    const Result r = dir.sh(std::string("$CLI run $SCENE --grains 10000000 --threads 2 -o big.h5 & pid=$!; "
-                                        "sleep 0.5; kill -") +
-                            signal + " $pid; wait $pid; echo exit=$?");
+    const Result r = dir.sh(interrupt_once_started("$CLI run $SCENE --grains 10000000 --threads 2 -o big.h5", signal));
     INFO(signal << ": " << r.out << r.err);
     CHECK_THAT(r.out, !Catch::Contains("exit=0"));
     CHECK_THAT(r.out, Catch::Contains("exit=1"));
@@ -412,12 +419,11 @@ TEST_CASE("SIGTERM stops a long trajectory: exit 1 'interrupted', and neither th
           "[cli][interrupt]") {
   WorkDir dir("trajectory-interrupt");
   for (const char* output : {"t.h5", "t.csv"}) {
-    // A million hops with Basset on run for minutes (writing ~10 MB/s); the signal comes after 2 s
-    // (SIGTERM, handled as SIGINT: sh starts a background job with SIGINT ignored).
-    const Result r = dir.sh(std::string("$CLI trajectory $SCENE --hops 1000000 --set forces.basset=on -o ") +
-                            output + " & pid=$!; sleep 2; kill -TERM $pid; wait $pid");
-    INFO(output << ": exit " << r.exit_code << ": " << r.err);
-    CHECK(r.exit_code == 1);
+    // A million hops with Basset on run for minutes (writing ~10 MB/s); SIGTERM is handled as SIGINT.
+    const Result r = dir.sh(interrupt_once_started(
+        std::string("$CLI trajectory $SCENE --hops 1000000 --set forces.basset=on -o ") + output, "TERM"));
+    INFO(output << ": " << r.out << r.err);
+    CHECK(r.out == "exit=1\n");
     CHECK(r.err == "saltation: failed: interrupted\n");
     CHECK(dir.entries() == 0);
   }
