@@ -92,6 +92,13 @@ if(SALTATION_SANITIZE OR SALTATION_FUZZ)
   set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
                APPEND PROPERTY COMPILE_OPTIONS -g1)
 endif()
+if(SALTATION_SANITIZE)
+  # UBSan on the width-1 lanes only: the lane code is one template for every width, so width 1 has UBSan's
+  # checks of its logic, and the vector widths keep ASan. UBSan's checks on their inlined right-hand sides
+  # were most of the CI's time (lanes_w8.cpp: over 20 CPU-minutes with it, 8 without; docs/performance.md).
+  set_property(SOURCE src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
+               APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
+endif()
 if(SALTATION_FUZZ)
   # The fuzz targets never fly a grain (fuzz_cli removes the commands' callbacks), so the lanes units are only
   # linked: -O0 builds them in a third of the CPU time (clang, lanes_w8.cpp: 2.2 CPU-minutes against over 6 at -O2).

@@ -3,8 +3,9 @@
 set -euo pipefail
 # openmpi: the SALTATION_MPI=ON build that CI runs (mpirun -np K saltation run).
 # clang, libclang-rt-14-dev (libFuzzer), libomp-dev (clang's OpenMP): the fuzz targets (scripts/fuzz.sh).
+# ninja-build: scripts/test.sh's generator.
 # git: the build stores the commit in output files ("unknown" without it); tests compare against it.
-packages=(cmake make g++ git libeigen3-dev libboost-dev libboost-random-dev libhdf5-dev
+packages=(cmake make ninja-build g++ git libeigen3-dev libboost-dev libboost-random-dev libhdf5-dev
           clang libclang-rt-14-dev libomp-dev
           catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev libfmt-dev libopenmpi-dev openmpi-bin
           python3-numpy python3-h5py python3-matplotlib python3-scipy python3-pytest python3-xarray python3-h5netcdf python3-netcdf4)

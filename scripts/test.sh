@@ -7,6 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 jobs=$(nproc)
+# Ninja for new build directories (an existing one keeps its generator): unlike make, it compiles a target's
+# objects while the libraries it links are still building, so both cores stay busy beside the lanes units.
+export CMAKE_GENERATOR=${CMAKE_GENERATOR:-Ninja}
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSALTATION_WERROR=ON -DSALTATION_MPI=ON
 cmake --build build -j"$jobs"
