@@ -4,9 +4,10 @@
 // First the scalar engine next to the lanes (integrator.lanes = -1, 4 = AVX2 and 0 = the widest; issue 9
 // point 5, docs/performance.md "Lane widths"), each with its issue 9 target met or missed: hops per CPU-second,
 // CPU ns per right-hand-side evaluation per grain (the whole run's CPU time over its evaluations), evaluations
-// per hop, efficiency at 2 threads; then the variants table. Each measurement is the best of 3 runs (the
-// machine is shared); grains are scaled per variant so that one run takes about T seconds. The variants'
-// targets (issue 3, point 15): >= 100,000 hops/s per core without Basset at rtol 1e-6, efficiency >= 0.9.
+// per hop, efficiency at 2 threads; then the variants table. Each measurement is the best of 3 runs, the 1- and
+// 2-thread runs alternating (the machine's speed drifts); grains are scaled per variant so that one run takes
+// about T seconds. The variants' targets (issue 3, point 15): >= 100,000 hops/s per core without Basset at
+// rtol 1e-6, efficiency >= 0.9.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -29,19 +30,26 @@ struct Measurement {
   std::string engine;
 };
 
-Measurement measure(const Scene& scene, int threads) {
-  RunOptions options;
-  options.threads = threads;
-  Measurement best{0.0, 0.0, 0.0, false, ""};
-  for (int rep = 0; rep < 3; ++rep) {
-    const std::clock_t cpu0 = std::clock();
-    const EnsembleResult r = run_ensemble(scene, options);
-    const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    const double hops = static_cast<double>(r.hops_flown);
-    if (hops / r.wall_time_s > best.hops_per_second)
-      best = {hops / r.wall_time_s, hops / cpu, static_cast<double>(r.rhs_evaluations) / hops,
-              r.grain_collisions_skipped_dilute, r.engine};
-  }
+struct Pair {
+  Measurement one, two;  // at 1 and at 2 threads
+};
+// The best of 3 runs at 1 thread and of 3 at 2 threads, alternating: this machine's speed drifts by 10 % within a
+// minute, and three 1-thread runs followed by three 2-thread runs read that drift as (in)efficiency.
+Pair measure(const Scene& scene) {
+  Pair best{{0.0, 0.0, 0.0, false, ""}, {0.0, 0.0, 0.0, false, ""}};
+  for (int rep = 0; rep < 3; ++rep)
+    for (const int threads : {1, 2}) {
+      RunOptions options;
+      options.threads = threads;
+      const std::clock_t cpu0 = std::clock();
+      const EnsembleResult r = run_ensemble(scene, options);
+      const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+      const double hops = static_cast<double>(r.hops_flown);
+      Measurement& m = threads == 1 ? best.one : best.two;
+      if (hops / r.wall_time_s > m.hops_per_second)
+        m = {hops / r.wall_time_s, hops / cpu, static_cast<double>(r.rhs_evaluations) / hops,
+             r.grain_collisions_skipped_dilute, r.engine};
+    }
   return best;
 }
 // Grains for about `seconds` of one thread, from a pilot run of 64 grains.
@@ -82,7 +90,7 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       if (lanes == 4 && !__builtin_cpu_supports("avx2")) continue;
       scene.integrator.lanes = lanes;
       size_to(scene, seconds);
-      const Measurement one = measure(scene, 1), two = measure(scene, 2);
+      const auto [one, two] = measure(scene);
       const double goal = target(c.target_avx512, c.target_avx2, lanes);
       const std::string verdict = goal <= 0.0 ? "-"
                                   : std::to_string(static_cast<long>(goal / 1000)) + "k " +
@@ -137,8 +145,7 @@ int main(int argc, char** argv) {
   for (const Variant& v : variants) {
     Scene scene = load_scene(scene_path, v.overrides);
     size_to(scene, seconds);
-    const Measurement one = measure(scene, 1);
-    const Measurement two = measure(scene, 2);
+    const auto [one, two] = measure(scene);
     std::printf("%-40s %7.0e %13.0f %13.0f %8.1f %7.3f %8.3f %8s\n", v.name, scene.integrator.rtol,
                 one.hops_per_second, two.hops_per_second / 2.0, one.rhs_per_hop,
                 two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
