@@ -82,22 +82,24 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}, 1.5e5, 0.0},
   };
   std::printf("scalar engine vs lanes; hops/s and ns/eval per CPU-second of one thread; targets: issue 9 point 5\n");
-  std::printf("%-38s %-34s %12s %9s %8s %7s %8s %14s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
-              "effic.", "cpu-eff.", "target");
+  std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s %14s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
+              "x scalar", "effic.", "cpu-eff.", "target");
   for (const Case& c : cases) {
+    double scalar = 0.0;  // the case's scalar engine: the ratio to it is blind to the machine's drift
     for (const int lanes : {-1, 4, 0}) {
       Scene scene = load_scene(scene_path, c.overrides);
       if (lanes == 4 && !__builtin_cpu_supports("avx2")) continue;
       scene.integrator.lanes = lanes;
       size_to(scene, seconds);
       const auto [one, two] = measure(scene);
+      if (lanes == -1) scalar = one.hops_per_cpu_second;
       const double goal = target(c.target_avx512, c.target_avx2, lanes);
       const std::string verdict = goal <= 0.0 ? "-"
                                   : std::to_string(static_cast<long>(goal / 1000)) + "k " +
                                         (one.hops_per_cpu_second >= goal ? "met" : "missed");
-      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %7.3f %8.3f %14s\n", c.name, one.engine.c_str(),
+      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f %14s\n", c.name, one.engine.c_str(),
                   one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
-                  two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
+                  one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
                   verdict.c_str());
       std::fflush(stdout);
     }
