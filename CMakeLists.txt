@@ -11,6 +11,7 @@ endif()
 option(SALTATION_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SALTATION_BUILD_BENCHMARKS "Build the benchmark programs in bench/" ON)
 option(SALTATION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SALTATION_SANITIZE_ALL_WIDTHS "With SALTATION_SANITIZE, instrument every lane width, not only 1 and 8" OFF)
 option(SALTATION_WERROR "Treat compiler warnings as errors (scripts/test.sh and CI turn it on)" OFF)
 option(SALTATION_MPI "Build with OpenMPI: mpirun -np K saltation run splits the grains over K ranks" OFF)
 option(SALTATION_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; everything built with ASan + UBSan)" OFF)
@@ -20,8 +21,8 @@ include(Dependencies)
 include(Layers)
 
 add_compile_options(-Wall -Wextra)
-# No fused multiply-adds anywhere: the lanes (flight/lanes.hpp) give the same bits at every width and as the
-# scalar code only if no translation unit contracts a*b+c (GCC would on the -mfma and -mavx512f ones).
+# No fused multiply-adds anywhere: the engine (flight/engine.hpp) gives the same bits at every lane width only if
+# no translation unit contracts a*b+c (GCC would on the -mfma and -mavx512f ones).
 add_compile_options(-ffp-contract=off)
 # No errno from math calls (nothing reads it): otherwise GCC keeps every lane's sqrt a scalar call with a branch,
 # since sqrt of a negative must set errno; the results are the same bits either way.
@@ -72,41 +73,54 @@ saltation_layer(config
   SOURCES src/config/derived.cpp src/config/quantities.cpp src/config/scene.cpp src/config/schema.cpp
           src/config/schema_docs.cpp
   LINKS saltation_physics tomlplusplus::tomlplusplus)
-# The lane runners of each width in their own translation units, listed last: where a template both these
-# and the baseline units instantiate is kept once, the linker keeps the first, the baseline one.
+# The flight engine, one generated unit per lane width and stepper (src/flight/engine_unit.cpp.in), each compiled
+# for its instruction set into its own namespace (numerics/isa.hpp), so that no AVX code can reach a baseline
+# template whatever the link order (tests/layering: the isa_symbols test checks the objects).
+set(saltation_isa_1 baseline)
+set(saltation_isa_2 baseline)
+set(saltation_isa_4 avx2)
+set(saltation_isa_8 avx512)
+set(saltation_isa_flags_4 -mavx2 -mfma)
+set(saltation_isa_flags_8 -mavx512f -mavx512dq -mavx2 -mfma)
+set(saltation_engine_units "")
+foreach(width 1 2 4 8)
+  foreach(stepper dormand_prince:DormandPrince tsitouras:Tsitouras verner:Verner)
+    string(REPLACE ":" ";" pair ${stepper})
+    list(GET pair 0 SALTATION_STEPPER)
+    list(GET pair 1 SALTATION_STEPPER_TYPE)
+    set(SALTATION_WIDTH ${width})
+    set(SALTATION_ISA_NAME ${saltation_isa_${width}})
+    set(unit ${CMAKE_BINARY_DIR}/generated/engine_${SALTATION_STEPPER}_${width}.cpp)
+    configure_file(src/flight/engine_unit.cpp.in ${unit} @ONLY)
+    list(APPEND saltation_engine_units ${unit})
+    # -O2, not Release's -O3: at -O3 GCC 12 leaves the step controller's error norm in scalar code and the
+    # 8 lanes run 10 % slower (same bits); it also compiles faster.
+    set(options ${saltation_isa_flags_${width}} $<$<CONFIG:Release>:-O2>)
+    if(SALTATION_SANITIZE OR SALTATION_FUZZ)
+      # Line tables only: reports keep file and line, and GCC skips variable tracking, which on the engine's
+      # large inlined right-hand sides first runs out of its size limit and then starts over.
+      list(APPEND options -g1)
+    endif()
+    if(SALTATION_SANITIZE AND NOT SALTATION_SANITIZE_ALL_WIDTHS AND (width EQUAL 2 OR width EQUAL 4))
+      # ASan and UBSan on widths 1 and 8 (the engine is one template for every width); 2 and 4 are built plain
+      # unless SALTATION_SANITIZE_ALL_WIDTHS (scripts/test.sh --full).
+      list(APPEND options -fno-sanitize=address,undefined)
+    endif()
+    if(SALTATION_FUZZ)
+      # The fuzz targets never fly a grain (fuzz_cli removes the commands' callbacks): the engine is only linked.
+      list(APPEND options -O0)
+    endif()
+    set_source_files_properties(${unit} PROPERTIES COMPILE_OPTIONS "${options}"
+                                COMPILE_DEFINITIONS SALTATION_ISA=${SALTATION_ISA_NAME})
+  endforeach()
+endforeach()
 saltation_layer(flight
-  SOURCES src/flight/forces.cpp src/flight/model.cpp src/flight/runners.cpp src/flight/runner_tsitouras.cpp
-          src/flight/runner_verner.cpp src/flight/lanes.cpp
-          src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
+  SOURCES src/flight/forces.cpp src/flight/model.cpp src/flight/runner.cpp ${saltation_engine_units}
   LINKS saltation_config)
-set_source_files_properties(src/flight/lanes_w4.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(src/flight/lanes_w8.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq;-mavx2;-mfma")
-# -O2, not Release's -O3, for the lanes: at -O3 GCC 12 leaves the step controller's error norm in scalar code and the
-# 8 lanes run 10 % slower (same bits; docs/performance.md, "Optimisation level"); it also compiles faster.
-set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
-             APPEND PROPERTY COMPILE_OPTIONS $<$<CONFIG:Release>:-O2>)
-if(SALTATION_SANITIZE OR SALTATION_FUZZ)
-  # Line tables only (-g1) in the sanitizer and fuzz builds: reports keep file and line, and GCC skips variable tracking,
-  # which on the lanes' huge inlined right-hand sides first runs out of its size limit and then starts over
-  # (lanes_w2.cpp: 15 CPU-minutes with -g, 8 with -g0), most of the CI's sanitizer build.
-  set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
-               APPEND PROPERTY COMPILE_OPTIONS -g1)
-endif()
-if(SALTATION_SANITIZE)
-  # UBSan on the width-1 lanes only: the lane code is one template for every width, so width 1 has UBSan's
-  # checks of its logic, and the vector widths keep ASan. UBSan's checks on their inlined right-hand sides
-  # were most of the CI's time (lanes_w8.cpp: over 20 CPU-minutes with it, 8 without; docs/performance.md).
-  set_property(SOURCE src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
-               APPEND PROPERTY COMPILE_OPTIONS -fno-sanitize=undefined)
-endif()
-if(SALTATION_FUZZ)
-  # The fuzz targets never fly a grain (fuzz_cli removes the commands' callbacks), so the lanes units are only
-  # linked: -O0 builds them in a third of the CPU time (clang, lanes_w8.cpp: 2.2 CPU-minutes against over 6 at -O2).
-  set_property(SOURCE src/flight/lanes_w1.cpp src/flight/lanes_w2.cpp src/flight/lanes_w4.cpp src/flight/lanes_w8.cpp
-               APPEND PROPERTY COMPILE_OPTIONS -O0)
-endif()
 saltation_layer(ensemble
-  SOURCES src/ensemble/ensemble.cpp src/ensemble/entrainment.cpp src/ensemble/parallel.cpp src/ensemble/pilot.cpp src/ensemble/study.cpp src/ensemble/warnings.cpp
+  SOURCES src/ensemble/ensemble.cpp src/ensemble/entrainment.cpp src/ensemble/grain_walk.cpp src/ensemble/parallel.cpp
+          src/ensemble/pilot.cpp src/ensemble/recording.cpp src/ensemble/reduce.cpp src/ensemble/schedule.cpp
+          src/ensemble/study.cpp src/ensemble/warnings.cpp
   LINKS saltation_flight OpenMP::OpenMP_CXX)
 if(SALTATION_MPI)
   # Only parallel.cpp includes mpi.h (the C API; OMPI_SKIP_MPICXX keeps the deprecated C++ bindings out).

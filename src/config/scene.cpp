@@ -197,6 +197,8 @@ class SceneReader {
     const auto* i = n.as_integer();
     if (!i) fail(k.path, k.path + " must be an integer, got " + describe(n));
     const std::int64_t v = i->get();
+    for (const auto& [value, replacement] : k.retired)
+      if (v == value) fail(k.path, k.path + " = " + std::to_string(v) + " is no longer accepted: " + replacement);
     if (v < k.min_integer || v > k.max_integer)
       fail(k.path, k.path + " must be " + k.allowed().substr(std::string("integer ").size()) + ", got " +
                        std::to_string(v));

@@ -354,10 +354,12 @@ void run_keys(std::vector<SceneKey>& keys) {
   keys.push_back(number("integrator.max_hop_time_D_ustar", "D/u*", positive(),
                         "flight time per hop before it counts as suspended, in D/u*",
                         [](auto& s) -> auto& { return s.integrator.max_hop_time; }));
-  keys.push_back(integer("integrator.lanes", -1, 8,
-                         "grains flown at once in SIMD lanes by `run`: 1, 2, 4 or 8 (the same bits for each), 0 = the "
-                         "widest the CPU has (8 AVX-512, 4 AVX2, 2 SSE2), -1 = the one-grain scalar engine",
-                         [](auto& s) -> auto& { return s.integrator.lanes; }));
+  SceneKey lanes = integer("integrator.lanes", 0, 8,
+                           "grains flown at once in SIMD lanes by `run`: 1 (the scalar engine), 2, 4 or 8, the same "
+                           "bits for each; 0 = the widest the CPU has (8 AVX-512, 4 AVX2, 2 SSE2)",
+                           [](auto& s) -> auto& { return s.integrator.lanes; });
+  lanes.retired = {{-1, "the scalar engine is integrator.lanes = 1 (every width gives the same results)"}};
+  keys.push_back(lanes);
 }
 
 // histograms.Q.{min,max,bins} for every recorded quantity Q, in the unit of Q. A Scene built in code may

@@ -7,7 +7,8 @@
 
 #include "saltation/config/derived.hpp"
 #include "saltation/core/constants.hpp"
-#include "saltation/flight/runners.hpp"
+#include "saltation/flight/runner.hpp"
+#include "saltation/flight/terms.hpp"
 
 namespace saltation {
 
@@ -86,15 +87,36 @@ FlightSetup make_flight_setup(const Scene& scene) {
 
 }  // namespace flight
 
+namespace {
+// One flight on the engine's width 1: the feeder hands out one job and keeps its flight.
+class OneFlight final : public flight::LaneFeeder {
+ public:
+  explicit OneFlight(const flight::FlightJob& job) : job_(job) {}
+  bool next(int, flight::FlightJob& job) override {
+    if (handed_) return false;
+    job = job_;
+    handed_ = true;
+    return true;
+  }
+  void done(int, const Flight& flight) override { flight_ = flight; }
+  const Flight& flight() const { return flight_; }
+
+ private:
+  flight::FlightJob job_;
+  bool handed_ = false;
+  Flight flight_;
+};
+}  // namespace
+
 struct SaltationModel::Impl {
   flight::FlightSetup setup;
-  std::unique_ptr<flight::FlightRunner> runner;
+  std::unique_ptr<flight::LaneRunner> runner;
   std::optional<OpenChannelTurbulence> turbulence;
 };
 
 SaltationModel::SaltationModel(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   impl_->setup = flight::make_flight_setup(scene);
-  impl_->runner = flight::make_scene_runner(impl_->setup);
+  impl_->runner = flight::make_lane_runner(impl_->setup, 1);
   if (scene.flow.turbulence != Turbulence::None) impl_->turbulence = flight::make_turbulence(scene, impl_->setup.U);
 }
 
@@ -115,7 +137,9 @@ Flight SaltationModel::fly(const Vec2& v0, Engine& engine, const TrajectoryObser
 Flight SaltationModel::fly(const Vec2& v0, Engine& engine, FluidPath& fluid, const TrajectoryObserver& observer,
                            int dense_samples, const BedPlace& place) const {
   if (!takes_off(v0)) return no_takeoff(v0);
-  return impl_->runner->fly(impl_->setup, v0, engine, observer, dense_samples, &fluid, place);
+  OneFlight one({v0, &engine, &fluid, place, &observer, dense_samples});
+  impl_->runner->fly(impl_->setup, one);
+  return one.flight();
 }
 
 const OpenChannelTurbulence* SaltationModel::turbulence() const {

@@ -107,7 +107,7 @@ struct IntegratorSpec {
   double atol = 1e-6;            // on the state scaled by D and u* (docs/model.md)
   std::uint64_t max_steps = 100000;   // per hop
   double max_hop_time = 1000.0;  // per hop, in D/u* (key: integrator.max_hop_time_D_ustar)
-  int lanes = 0;  // grains per SIMD vector in ensemble runs: 0 = the widest the CPU has, -1 = the scalar engine
+  int lanes = 0;  // grains per SIMD vector in ensemble runs: 1, 2, 4 or 8; 0 = the widest the CPU has
 };
 
 struct Scene {

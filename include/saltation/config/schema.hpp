@@ -52,6 +52,8 @@ struct SceneKey {
   Range second;      // the second element of a Pair
   std::int64_t min_integer = 0, max_integer = std::numeric_limits<std::int64_t>::max();
   std::vector<std::string> choices;
+  // Integer values the key no longer takes, each with what replaces it (named in the error).
+  std::vector<std::pair<std::int64_t, std::string>> retired;
 
   // How the key is stored, and the value a scene uses (nullopt: the key does not apply to that scene).
   std::function<void(Scene&, const KeyValue&)> store;

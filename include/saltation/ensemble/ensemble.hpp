@@ -153,7 +153,7 @@ struct EnsembleResult {
   std::uint64_t batches = 0;
   bool grain_collisions_skipped_dilute = false;
   int threads = 1;  // per rank
-  std::string engine;  // the flights' engine: "lanes: W (isa)" or "scalar (why)" (flight_engine)
+  std::string engine;  // the flights' engine: "lanes: W (isa)" (flight_engine)
   int ranks = 1;    // MPI ranks that shared the grains
   double wall_time_s = 0.0;
 

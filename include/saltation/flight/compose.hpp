@@ -1,111 +1,205 @@
 #pragma once
-// Chooses a scene's right-hand side once: a recursive runtime-to-type dispatch over RhsSlots picks
-// the active terms, and the flight loop is instantiated for exactly those (docs/flight.md).
+// Chooses a scene's right-hand side once (docs/flight.md, "Sub-models"): the active terms of RhsSlots, found at
+// run time; a term set of SpecialisedSets runs on a System compiled for exactly those terms, every other set on
+// the runtime-composed one (DynamicTerms: one call per lane block over the active terms), as LAMMPS keeps
+// accelerated variants beside generic styles. Both add the terms in RhsSlots order, so they give the same bits.
+#include <array>
 #include <memory>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
-#include "saltation/flight/loop.hpp"
+#include "saltation/flight/engine.hpp"
 #include "saltation/flight/system.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
-// One instantiation of the flight loop, behind one virtual call per hop.
-struct FlightRunner {
-  virtual ~FlightRunner() = default;
-  // `fluid`: the fluid seen, carried from hop to hop (turbulent flows; ignored, may be null, for mean flows).
-  virtual Flight fly(const FlightSetup& m, const Vec2& v0, Engine& engine, const TrajectoryObserver& observer,
-                     int dense_samples, FluidPath* fluid, const BedPlace& place = {}) const = 0;
-  virtual std::vector<std::string> terms() const = 0;  // the right-hand side's terms, in summation order
+// Every term a slot can hold, in RhsSlots order; a term's index here is its id.
+using AllTerms = std::tuple<SubmergedWeight, StandardDrag, StokesDrag, WibergSmithLift, FluidAcceleration,
+                            MeanCollisionForce, BassetHistory>;
+template <class T, std::size_t I = 0>
+constexpr int term_id() {
+  if constexpr (std::is_same_v<T, std::tuple_element_t<I, AllTerms>>)
+    return static_cast<int>(I);
+  else
+    return term_id<T, I + 1>();
+}
+
+// The ids of the scene's active terms for the flow FlowT, in summation order.
+template <class FlowT>
+struct ActiveTerms {
+  static std::vector<int> of(const FlightSetup& m) {
+    std::vector<int> ids;
+    add(m, ids, RhsSlots{});
+    return ids;
+  }
+
+ private:
+  template <class... Slots>
+  static void add(const FlightSetup& m, std::vector<int>& ids, TermList<Slots...>) {
+    (slot(m, ids, Slots{}), ...);
+  }
+  template <class T>
+  static void slot(const FlightSetup&, std::vector<int>& ids, Always<T>) {
+    ids.push_back(term_id<T>());
+  }
+  template <class... Alts>
+  static void slot(const FlightSetup& m, std::vector<int>& ids, Alternatives<Alts...>) {
+    bool chosen = false;
+    const auto consider = [&](auto* alt) {
+      using T = std::remove_pointer_t<decltype(alt)>;
+      if constexpr (T::template fits<FlowT>)
+        if (!chosen && T::active(m)) {
+          ids.push_back(term_id<T>());
+          chosen = true;
+        }
+    };
+    (consider(static_cast<Alts*>(nullptr)), ...);
+  }
 };
 
-template <template <std::size_t> class Stepper, class Sys>
-struct Runner final : FlightRunner {
-  Sys sys;
-  explicit Runner(const Sys& s) : sys(s) {}
-  Flight fly(const FlightSetup& m, const Vec2& v0, Engine& engine, const TrajectoryObserver& observer,
-             int dense_samples, FluidPath* fluid, const BedPlace& place) const override {
-    const TrajectoryRecorder recorder(m, observer, dense_samples);
-    if constexpr (is_turbulent_v<typename Sys::Flow>) {
-      Sys on_path = sys;
-      start_hop(on_path.flow, *fluid, engine);
-      return fly_with_event(m, on_path, v0, engine, recorder, place);
-    } else {
-      return fly_with_event(m, sys, v0, engine, recorder, place);
+// The memoryless terms of any set, composed at run time: add() calls each active term's contribution once per
+// evaluation (a lane block), in RhsSlots order.
+template <class FlowT, int W>
+class DynamicTerms : public Memoryless {
+ public:
+  static constexpr bool has_sample_jump = true;
+  static constexpr bool composed = true;
+
+  DynamicTerms(const Params& p, const std::vector<int>& ids) : all_(make_all(p, std::make_index_sequence<kCount>{})) {
+    for (const int id : ids) enlist(id, std::make_index_sequence<kCount>{});
+  }
+  template <class V>
+  [[gnu::always_inline]] void add(const Point<FlowT, V>& p, V& ax, V& ay) const {
+    const auto& calls = table<V>();
+    for (int k = 0; k < count_; ++k) calls[k](all_, p, ax, ay);
+  }
+  // At a fluid sample: the added-mass term's change (flight/fluid_sample.hpp), when it is on.
+  bool sample_jumps() const { return added_mass_; }
+  template <class P, class V>
+  void sample_jump(const P& p, V& ax, V& ay) const {
+    if (added_mass_) std::get<FluidAcceleration>(all_).add(p, ax, ay);
+  }
+  void names(std::vector<std::string>& out) const { out.insert(out.end(), names_.begin(), names_.end()); }
+
+ private:
+  using Memoryless_ = std::tuple<SubmergedWeight, StandardDrag, StokesDrag, WibergSmithLift, FluidAcceleration,
+                                 MeanCollisionForce>;
+  static constexpr std::size_t kCount = std::tuple_size_v<Memoryless_>;
+  template <class V>
+  using Call = void (*)(const Memoryless_&, const Point<FlowT, V>&, V&, V&);
+
+  template <std::size_t... I>
+  static Memoryless_ make_all(const Params& p, std::index_sequence<I...>) {
+    return Memoryless_(std::tuple_element_t<I, Memoryless_>(p)...);
+  }
+  template <std::size_t I, class V>
+  static void call(const Memoryless_& all, const Point<FlowT, V>& p, V& ax, V& ay) {
+    std::get<I>(all).add(p, ax, ay);
+  }
+  template <std::size_t... I>
+  void enlist(int id, std::index_sequence<I...>) {
+    const auto one = [&](auto index) {
+      constexpr std::size_t i = decltype(index)::value;
+      using T = std::tuple_element_t<i, Memoryless_>;
+      if constexpr (T::template fits<FlowT>)
+        if (term_id<T>() == id) {
+          scalar_[count_] = &call<i, double>;
+          lanes_[count_] = &call<i, Lane<W>>;
+          ++count_;
+          names_.push_back(T::name);
+          added_mass_ = added_mass_ || std::is_same_v<T, FluidAcceleration>;
+        }
+    };
+    (one(std::integral_constant<std::size_t, I>{}), ...);
+  }
+  template <class V>
+  const std::array<Call<V>, kCount>& table() const {
+    if constexpr (std::is_same_v<V, double>)
+      return scalar_;
+    else
+      return lanes_;
+  }
+
+  Memoryless_ all_;
+  std::array<Call<double>, kCount> scalar_{};
+  std::array<Call<Lane<W>>, kCount> lanes_{};
+  int count_ = 0;
+  bool added_mass_ = false;
+  std::vector<std::string> names_;
+};
+
+// The term sets compiled as they are: those of the shipped and validation scenes (docs/performance.md).
+template <class FlowT, class... Terms>
+struct Specialised {};
+using SpecialisedSets = std::tuple<
+    Specialised<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration>,
+    Specialised<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration, BassetHistory>,
+    Specialised<LogLawFlow, SubmergedWeight, StandardDrag, WibergSmithLift>,
+    Specialised<LogLawFlow, SubmergedWeight, StandardDrag, WibergSmithLift, BassetHistory>,
+    Specialised<LogLawFlow, SubmergedWeight, StandardDrag, WibergSmithLift, MeanCollisionForce, BassetHistory>>;
+
+// The lanes' variant of a term: the term itself, or for the history term its lane variant.
+template <class T, int W>
+struct LaneTerm {
+  using type = T;
+};
+template <int W>
+struct LaneTerm<BassetHistory, W> {
+  using type = BassetLanes<W>;
+};
+
+template <template <std::size_t, int, std::size_t> class Stepper, int W>
+struct Compose {
+  // The specialised set that matches the active ids, or the runtime-composed system.
+  template <class FlowT>
+  static std::unique_ptr<LaneRunner> make(const FlightSetup& m, const FlowT& flow) {
+    const std::vector<int> ids = ActiveTerms<FlowT>::of(m);
+    if constexpr (std::is_same_v<Stepper<4, W, 4>, DormandPrince<4, W, 4>>)
+      if (auto r = specialised(m, flow, ids, static_cast<SpecialisedSets*>(nullptr))) return r;
+    const bool basset = !ids.empty() && ids.back() == term_id<BassetHistory>();
+    const Params& p = m.params;
+    if (basset) {
+      using Sys = System<FlowT, DynamicTerms<FlowT, W>, BassetLanes<W>>;
+      return std::make_unique<RunnerOf<Stepper, W, Sys>>(Sys(flow, p, DynamicTerms<FlowT, W>(p, ids), BassetLanes<W>(p)), false);
     }
+    using Sys = System<FlowT, DynamicTerms<FlowT, W>>;
+    return std::make_unique<RunnerOf<Stepper, W, Sys>>(Sys(flow, p, DynamicTerms<FlowT, W>(p, ids)), false);
   }
-  // The crest-plane impact, or the first contact with a bed sphere (landing-position).
-  static Flight fly_with_event(const FlightSetup& m, const Sys& s, const Vec2& v0, Engine& engine,
-                               const TrajectoryRecorder& recorder, const BedPlace& place) {
-    if (m.bed_contact) return integrate_flight<Stepper<Sys::N>>(m, s, v0, engine, recorder, BedContactEvent(place));
-    return integrate_flight<Stepper<Sys::N>>(m, s, v0, engine, recorder);
+
+ private:
+  template <class FlowT, class... Sets>
+  static std::unique_ptr<LaneRunner> specialised(const FlightSetup& m, const FlowT& flow, const std::vector<int>& ids,
+                                                 std::tuple<Sets...>*) {
+    std::unique_ptr<LaneRunner> r;
+    ((r = r ? std::move(r) : matching(m, flow, ids, static_cast<Sets*>(nullptr))), ...);
+    return r;
   }
-  std::vector<std::string> terms() const override { return Sys::names(); }
-};
-
-// The policy that builds the scalar runners (flight/lanes.hpp has the lanes' one): Make::make(sys).
-template <template <std::size_t> class Stepper>
-struct ScalarRunners {
-  using Base = FlightRunner;
-  template <class Sys>
-  static std::unique_ptr<FlightRunner> make(const Sys& sys) {
-    return std::make_unique<Runner<Stepper, Sys>>(sys);
-  }
-};
-
-template <class Make, class FlowT, class Chosen, class... Slots>
-struct Compose;
-
-// Every slot decided.
-template <class Make, class FlowT, class... Chosen>
-struct Compose<Make, FlowT, TermList<Chosen...>> {
-  static std::unique_ptr<typename Make::Base> make(const FlightSetup& m, const FlowT& flow) {
-    using Sys = System<FlowT, Chosen...>;
-    return Make::make(Sys(m, flow));
+  template <class FlowT, class SetFlow, class... Terms>
+  static std::unique_ptr<LaneRunner> matching(const FlightSetup& m, const FlowT& flow, const std::vector<int>& ids,
+                                              Specialised<SetFlow, Terms...>*) {
+    if constexpr (std::is_same_v<FlowT, SetFlow>) {
+      if (ids == std::vector<int>{term_id<Terms>()...}) {
+        using Sys = System<FlowT, typename LaneTerm<Terms, W>::type...>;
+        return std::make_unique<RunnerOf<Stepper, W, Sys>>(Sys(flow, m.params, typename LaneTerm<Terms, W>::type(m.params)...), true);
+      }
+    }
+    return nullptr;
   }
 };
 
-template <class Make, class FlowT, class... Chosen, class T, class... Slots>
-struct Compose<Make, FlowT, TermList<Chosen...>, Always<T>, Slots...> {
-  static std::unique_ptr<typename Make::Base> make(const FlightSetup& m, const FlowT& flow) {
-    return Compose<Make, FlowT, TermList<Chosen..., T>, Slots...>::make(m, flow);
-  }
-};
-
-// A slot: the first active alternative that fits the flow, or none.
-template <class Make, class FlowT, class... Chosen, class T, class... Alts, class... Slots>
-struct Compose<Make, FlowT, TermList<Chosen...>, Alternatives<T, Alts...>, Slots...> {
-  static std::unique_ptr<typename Make::Base> make(const FlightSetup& m, const FlowT& flow) {
-    if constexpr (T::template fits<FlowT>)
-      if (T::active(m)) return Compose<Make, FlowT, TermList<Chosen..., T>, Slots...>::make(m, flow);
-    return Compose<Make, FlowT, TermList<Chosen...>, Alternatives<Alts...>, Slots...>::make(m, flow);
-  }
-};
-
-template <class Make, class FlowT, class... Chosen, class... Slots>
-struct Compose<Make, FlowT, TermList<Chosen...>, Alternatives<>, Slots...> {
-  static std::unique_ptr<typename Make::Base> make(const FlightSetup& m, const FlowT& flow) {
-    return Compose<Make, FlowT, TermList<Chosen...>, Slots...>::make(m, flow);
-  }
-};
-
-template <class Make, class FlowT, class... Slots>
-std::unique_ptr<typename Make::Base> compose(const FlightSetup& m, const FlowT& flow, TermList<Slots...>) {
-  return Compose<Make, FlowT, TermList<>, Slots...>::make(m, flow);
-}
-
-// The scene's flow profile (with or without turbulence: two instantiations), then its terms.
-template <class Make>
-std::unique_ptr<typename Make::Base> make_runner_with(const FlightSetup& m) {
+// The scene's flow profile (uniform, log law, or log law with turbulence), then its terms.
+template <template <std::size_t, int, std::size_t> class Stepper, int W>
+std::unique_ptr<LaneRunner> make_runner(const FlightSetup& m) {
   const Scene& s = m.scene;
-  if (s.flow.profile == Profile::Uniform) return compose<Make>(m, UniformFlow{s.flow.velocity / m.U}, RhsSlots{});
+  using C = Compose<Stepper, W>;
+  if (s.flow.profile == Profile::Uniform) return C::make(m, UniformFlow{s.flow.velocity / m.U});
   if (s.flow.turbulence == Turbulence::NezuNakagawa)
-    return compose<Make>(m, TurbulentFlow{make_log_law(s, m.U), make_turbulence(s, m.U)}, RhsSlots{});
-  return compose<Make>(m, make_log_law(s, m.U), RhsSlots{});
-}
-template <template <std::size_t> class Stepper>
-std::unique_ptr<FlightRunner> make_runner(const FlightSetup& m) {
-  return make_runner_with<ScalarRunners<Stepper>>(m);
+    return C::make(m, TurbulentFlow{make_log_law(s, m.U), make_turbulence(s, m.U)});
+  return C::make(m, make_log_law(s, m.U));
 }
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -8,9 +8,20 @@
 #include <utility>
 #include <vector>
 
+#include "saltation/numerics/isa.hpp"
 #include "saltation/flight/terms.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
+
+// A term's line(s) in `saltation check`: its name, or the names of the terms it composes.
+template <class T>
+void term_names(const T& term, std::vector<std::string>& out) {
+  if constexpr (T::composed)
+    term.names(out);
+  else
+    out.push_back(T::name);
+}
 
 template <class FlowT, class... Terms>
 struct System {
@@ -18,6 +29,7 @@ struct System {
   static_assert(((Terms::extra_states == 0 ? 0 : 1) + ... + 0) <= 1, "history states start at 4: one term may own them");
   static constexpr bool needs_fluid_acceleration = (false || ... || Terms::needs_fluid_acceleration);
   static constexpr bool has_history = (false || ... || Terms::has_history);
+  static constexpr bool has_sample_jump = (false || ... || Terms::has_sample_jump);
   using State = std::array<double, N>;
   using Flow = FlowT;
 
@@ -25,14 +37,11 @@ struct System {
   double inv_mass;
   std::tuple<Terms...> terms;
 
-  System(const FlightSetup& m, const FlowT& f) : flow(f), inv_mass(m.params.inv_mass), terms(Terms(m.params)...) {}
-  // The same flow with terms built from o's (the lanes' variants of history terms, flight/lanes.hpp).
-  template <class... Others>
-  explicit System(const System<FlowT, Others...>& o) : flow(o.flow), inv_mass(o.inv_mass), terms(o.terms) {}
+  System(const FlowT& f, const Params& p, Terms... t) : flow(f), inv_mass(p.inv_mass), terms(std::move(t)...) {}
 
   // The sum starts at zero and adds the terms in RhsSlots order; then dv/dt = sum / (s + C_m + ...).
   // The time t places the fluctuation seen on the fluid path (turbulent flows only). V is double, or
-  // Lane<W> for W grains at once (flight/lanes.hpp; memoryless terms in a mean flow only).
+  // Lane<W> for W grains at once (flight/engine.hpp; double for one lane's restart, memoryless terms only).
   template <class V>
   void operator()(const std::array<V, N>& s, std::array<V, N>& d, V t) const {
     const Point<FlowT, V> p = point(s, t);
@@ -45,32 +54,8 @@ struct System {
     history_derivatives(p, d.data(), Indices{});
   }
 
-  // Starts every history afresh at time t (takeoff, grain collision).
-  void reset_history(State& s, double t = 0.0) {
-    const Point<FlowT> p = point(s, t);
-    std::apply([&](auto&... term) { (term.reset(p, s.data()), ...); }, terms);
-    if constexpr (has_history) {
-      State d;
-      (*this)(s, d, t);
-      std::apply([&](auto&... term) { (term.started(p, d.data()), ...); }, terms);
-    }
-  }
-
-  // After each accepted step [t0, t1] (flight/loop.hpp): histories kept outside the state advance along the
-  // step's dense output of the relative velocity (with the fluctuation seen, for turbulent flows).
-  template <class Stepper>
-  void after_step(const Stepper& st, double t0, double t1) {
-    if constexpr (has_history) {
-      const auto relative_velocity = [&](double t) {
-        State s{};
-        for (std::size_t i = 0; i < N; ++i) s[i] = st.dense(t, i);
-        return relative_velocity_at(s, t);
-      };
-      each_history_term([&](auto& term) { term.after_step(relative_velocity, t0, t1); });
-    }
-  }
-  // The same for the lanes (flight/lanes.hpp: lane variants, all lanes at once): the lanes `accepted` advance
-  // over their steps of the lane stepper st, the others keep their histories.
+  // After each attempt (flight/engine.hpp): histories kept outside the state advance along the dense output of
+  // the relative velocity, all lanes at once; the lanes `accepted` advance over their steps, the others keep theirs.
   template <class LaneStepper, class Mask>
   void after_lane_steps(const LaneStepper& st, const Mask& accepted) {
     if constexpr (has_history) {
@@ -85,8 +70,8 @@ struct System {
     }
   }
 
-  // Lane j's histories (lane variants, flight/lanes.hpp) restarted at time t on state s, then told the
-  // right-hand side d there: reset_history's two halves.
+  // Lane j's histories restarted at time t on state s (takeoff, grain collision), then told the right-hand
+  // side d there.
   void reset_lane_history(int j, const State& s, double t) {
     const Point<FlowT> p = point(s, t);
     each_history_term([&](auto& term) { term.reset(j, p); });
@@ -96,7 +81,11 @@ struct System {
     each_history_term([&](auto& term) { term.started(j, p, d.data()); });
   }
 
-  static std::vector<std::string> names() { return {Terms::name...}; }
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    std::apply([&](const auto&... term) { (term_names(term, out), ...); }, terms);
+    return out;
+  }
 
  private:
   // Forced inline: the loop's instantiations are large enough that GCC would otherwise call each term.
@@ -141,4 +130,5 @@ struct System {
   }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -6,11 +6,13 @@
 #include <cmath>
 #include <type_traits>
 
+#include "saltation/numerics/isa.hpp"
 #include "saltation/config/scene.hpp"
 #include "saltation/physics/flow.hpp"
 #include "saltation/physics/turbulence.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // The lanes' fluid paths as lane vectors (at most 8 lanes, structure of arrays): lane j holds a copy of its
 // FluidPath's interval, reloaded by flight/lanes.hpp at each refill and sample, so that the lanes' fluctuation
@@ -121,4 +123,5 @@ inline OpenChannelTurbulence make_turbulence(const Scene& s, double velocity_sca
                                s.fluid.kinematic_viscosity / (velocity_scale * D)};
 }
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

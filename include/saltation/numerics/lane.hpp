@@ -3,12 +3,14 @@
 // plain elementwise loop, which GCC vectorises to the translation unit's instruction set; the arithmetic per
 // lane is that of the scalar code, so a formula written once on the value type T (double or Lane<W>) gives the
 // same bits in every lane of every width (given -ffp-contract=off everywhere).
+#include "saltation/numerics/isa.hpp"
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 namespace saltation {
+SALTATION_ISA_BEGIN
 
 template <int W>
 struct Lane {
@@ -139,4 +141,5 @@ template <int W>
   return x;
 }
 
+SALTATION_ISA_END
 }  // namespace saltation

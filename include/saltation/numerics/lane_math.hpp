@@ -4,6 +4,7 @@
 // so a lane's result has the same bits as the scalar call; the flight's right-hand side uses them in its lanes
 // (rhs_log and rhs_exp below). Kept over SLEEF, Highway and xsimd, whose vector code differs in rounding from
 // their scalar code (bench/bench_lane_math.cpp; docs/performance.md, "Lane math").
+#include "saltation/numerics/isa.hpp"
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,7 @@
 #include "saltation/numerics/lane.hpp"
 
 namespace saltation {
+SALTATION_ISA_BEGIN
 
 namespace lane_math_detail {
 constexpr double kRound = 6755399441055744.0;  // 1.5 * 2^52: adding and subtracting it rounds to an integer
@@ -217,4 +219,5 @@ template <int W>
   return r != 0;
 }
 
+SALTATION_ISA_END
 }  // namespace saltation

@@ -2,6 +2,7 @@
 // A step's dense output component as a polynomial in theta = (t - t_old) / h, the fraction of the step
 // (numerics/integrator.hpp, numerics/lane_stepper.hpp: dense_poly), and the root finder that the flight's
 // events run on it (flight/loop.hpp).
+#include "saltation/numerics/isa.hpp"
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <limits>
 
 namespace saltation {
+SALTATION_ISA_BEGIN
 
 // sum_k c[k] x^k.
 template <std::size_t D>
@@ -94,4 +96,5 @@ double polynomial_root(const P& p, double a, double b, double pa, double pb, dou
   return std::abs(pa) < std::abs(pb) ? a : b;
 }
 
+SALTATION_ISA_END
 }  // namespace saltation

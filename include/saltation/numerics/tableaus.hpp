@@ -1,5 +1,5 @@
 #pragma once
-// Butcher tableaus of the embedded Runge-Kutta pairs of numerics/integrator.hpp (docs/flight.md).
+// Butcher tableaus of the embedded Runge-Kutta pairs of numerics/stepper.hpp (docs/flight.md).
 // Each: `stages` S with the FSAL stage last (row S - 1 of `a` is the solution's weights b), stage nodes `c`,
 // `e` = b - b_hat (the error estimate), the controller's exponent 1/(q+1) - 0.75 beta for the embedded order q,
 // and its dense output. Rows of `a` past S - 1 are the extra stages of the dense output.
@@ -11,6 +11,7 @@ namespace saltation::tableau {
 // Dormand & Prince (1980), J. Comput. Appl. Math. 6:19-26; dense output of Shampine (1986) in Hairer's form.
 struct DormandPrince54 {
   static constexpr std::size_t stages = 7, extra_stages = 0, order = 5, embedded_order = 4, dense_order = 4;
+  static constexpr bool hermite_dense = true;  // the dense output from d (numerics/stepper.hpp, HermiteDense)
   static constexpr double controller_exponent = 0.17;
   static constexpr double c[7] = {0.0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1.0, 1.0};
   static constexpr double a[7][7] = {
@@ -32,6 +33,7 @@ struct DormandPrince54 {
 // expanded in powers of theta: b_s(theta) = sum_j r[s][j] theta^(j+1)). Coefficients to double precision.
 struct Tsitouras54 {
   static constexpr std::size_t stages = 7, extra_stages = 0, order = 5, embedded_order = 4, dense_order = 4;
+  static constexpr bool hermite_dense = false;  // the dense output from r (PolynomialDense)
   static constexpr std::size_t dense_degree = 4;
   static constexpr double controller_exponent = 0.17;
   static constexpr double c[7] = {0.0, 0.161, 0.327, 0.9, 0.9800255409045097, 1.0, 1.0};
@@ -57,11 +59,12 @@ struct Tsitouras54 {
 
 // Verner's "efficient" 6(5) pair with FSAL (Verner 2010, Numer. Algorithms 53:383-396; coefficients of his
 // web page, to double precision) and his 6th-order interpolant, whose three extra stages (rows 9-11) are
-// evaluated only when a step's dense output is used inside the step. The first column is c - (the row's other
+// evaluated with every attempt (numerics/stepper.hpp). The first column is c - (the row's other
 // entries), in exact arithmetic, then rounded: with the weights' size (b_7 ~ -176, b_8 ~ 172) the row sums of
 // the rounded rationals missed c by 2e-14, which left b.c - 1/2 = -7e-12 and a global error floor of ~5e-11.
 struct Verner65 {
   static constexpr std::size_t stages = 9, extra_stages = 3, order = 6, embedded_order = 5, dense_order = 6;
+  static constexpr bool hermite_dense = false;
   static constexpr std::size_t dense_degree = 6;
   static constexpr double controller_exponent = 1.0 / 6 - 0.75 * 0.04;
   static constexpr double c[12] = {0.0, 0.06, 0.09593333333333333, 0.1439, 0.4973, 0.9725, 0.9995, 1.0, 1.0,

@@ -2,6 +2,7 @@
 #include "saltation/flight/terms/term.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // Pressure gradient and added mass in the form of Auton, Hunt & Prud'homme (1988) (Maxey & Riley 1983 with
 // Auton's added-mass correction): C_m on the left of eq 14 (in Params::inv_mass) and (1 + C_m) Du_f/Dt on the
@@ -14,8 +15,15 @@ struct FluidAcceleration : Memoryless {
   template <class FlowT>
   static constexpr bool fits = is_turbulent_v<FlowT>;  // zero in a steady mean flow
 
+  static constexpr bool has_sample_jump = true;  // Du_f/Dt jumps with the path's rate at a fluid sample
+
   double coefficient;
   explicit FluidAcceleration(const Params& p) : coefficient(p.fluid_accel) {}
+  bool sample_jumps() const { return true; }
+  template <class P, class T>
+  void sample_jump(const P& p, T& ax, T& ay) const {
+    add(p, ax, ay);
+  }
   template <class P, class T>
   [[gnu::always_inline]] void add(const P& p, T& ax, T& ay) const {
     ax += coefficient * p.afx;
@@ -23,4 +31,5 @@ struct FluidAcceleration : Memoryless {
   }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -8,20 +8,18 @@
 #include "saltation/numerics/lane_math.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
-// The formulas of the history, written once for one grain (BassetHistory: double fields) and for W grains in
-// lanes (BassetLanes<W>: Lane<W> fields, the same bits in every lane of every width); j picks the lane.
+// The formulas of the history on lanes (BassetLanes<W>: Lane<W> fields, the same bits in every lane of every
+// width); j picks the lane.
 namespace basset_detail {
-inline double& lane_at(double& x, int) { return x; }
 template <int W>
 double& lane_at(Lane<W>& x, int j) { return x[j]; }
-inline void set_lane(bool& q, int, bool value) { q = value; }
 template <int W>
 void set_lane(LaneMask<W>& q, int j, bool value) { q.m[j] = value ? -1 : 0; }
 
 // c ? a : b; for lanes a blend of the bits (select()'s result), which GCC cannot turn into a branch per lane
 // that computes a or b only where needed (it did, for the series below: scalar code and divisions).
-inline double pick(bool c, double a, double b) { return c ? a : b; }
 template <int W>
 [[gnu::always_inline]] inline Lane<W> pick(const LaneMask<W>& c, const Lane<W>& a, const Lane<W>& b) {
   Lane<W> r;
@@ -44,9 +42,6 @@ template <class V>
 [[gnu::always_inline]] inline StageMoments<V> closed_moments(const V& e, const V& y) {
   const V g = 1.0 - e;
   return {g, 1.0 - y * g, 1.0 - 2.0 * y * (1.0 - y * g)};
-}
-[[gnu::always_inline]] inline StageMoments<double> stage_moments(double x, double e, double y) {
-  return x < 1e-2 ? series_moments(x) : closed_moments(e, y);
 }
 template <int W>
 [[gnu::always_inline]] inline StageMoments<Lane<W>> stage_moments(const Lane<W>& x, const Lane<W>& e, const Lane<W>& y) {
@@ -129,84 +124,24 @@ void basset_started(H& h, int j, const P& p, const double* d) {
 }  // namespace basset_detail
 
 // The Basset history force as an exponential sum whose modes are advanced exactly between steps, outside
-// the integrator's state (docs/flight.md, "Basset history force"). Within a step [t_s, t_s + h] a stage at
-// t_s + tau sees z_k(t_s) decayed exactly plus the step's own history, for du_r/dt linear from its value at
-// t_s to its value at the stage; the latter is unknown, so it enters as a tau-dependent added mass.
+// the integrator's state (docs/flight.md, "Basset history force"): the rule (name, select, active); its state and
+// formulas, one set per lane, are BassetLanes<W>.
 struct BassetHistory {
   static constexpr const char* name = "basset";
-  static constexpr std::size_t modes = BassetKernel::modes;
-  static constexpr std::size_t extra_states = 0;
   static constexpr bool has_history = true;
-  static constexpr bool needs_fluid_acceleration = true;
   template <class FlowT>
   static constexpr bool fits = true;
   static void select(const Scene& scene, ForceSelection& selection);
   static bool active(const FlightSetup& m) { return m.selection.basset; }
-
-  double kappa, mass;  // kappa_B; s + C_m + kappa_B fast, what the other terms' sum was divided by
-  BassetKernel kernel;
-  double t_start = 0.0;       // start of the current step: the modes below are at t_start
-  ModeHistory z, wz;  // z_k, and w_k z_k
-  double asx = 0.0, asy = 0.0;  // du_r/dt at t_start
-  double adx = 0.0, ady = 0.0;  // d2u_r/dt2 at t_start
-  bool quadratic = false;       // false in the first step after a reset
-  double ur0x = 0.0, ur0y = 0.0;  // relative velocity when the history was last reset (the rate-0 mode)
-  double ur_end_x = 0.0, ur_end_y = 0.0;  // u_r at t_start (the next step's first node)
-  std::array<double, modes> w_r;  // w_k / lambda_k
-  explicit BassetHistory(const Params& p) : kappa(p.basset), mass(1.0 / p.inv_mass), kernel(p.kernel) {
-    for (std::size_t k = 0; k < modes; ++k) w_r[k] = kernel.weight[k] * kernel.inv_rate[k];
-  }
-
-  template <class P, class T>
-  [[gnu::always_inline]] void add(const P&, T&, T&) const {}  // all of it in derivatives()
-
-  // Within the step du_r/dt(t_s + s') = a_s + a'_s s' + c s'^2 through the stage's own value a(t) (linear in the
-  // first step after a reset, where a'_s is unknown). With the other terms' acceleration in d[2], d[3]:
-  //   (mass + kappa S_b) dv/dt = mass d + kappa (H + S_b a_f),
-  //   H = sum_k w_k (e_k z_k + (phi - b2) a_s + tau (b1 - b2) a'_s) + constant (u_r - u_r0),  S_b = sum_k w_k b2
-  // (linear: b1 for b2, no a'_s), phi, b1, b2 the moments of e^{-lambda s} below, s the lag.
-  template <class P>
-  [[gnu::always_inline]] void derivatives(const P& p, double* d) const {
-    basset_detail::basset_derivatives(*this, p, d);
-  }
-  // Starts the history afresh at time t (takeoff, grain collision): modes zero, reference = current u_r.
-  template <class P>
-  void reset(const P& p, double*) {
-    basset_detail::basset_reset(*this, 0, p);
-  }
-  // du_r/dt at the restart, from the right-hand side d there.
-  template <class P>
-  void started(const P& p, const double* d) {
-    basset_detail::basset_started(*this, 0, p, d);
-  }
-  // At a fluid sample at the start of a step (flight/fluid_sample.hpp): dv/dt's change from du_f/dt's jump
-  // (du, dv), and du_r/dt's jump (dax, day).
-  void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
-  void restart_rate(double dax, double day) { basset_detail::basset_restart_rate(*this, 0, dax, day); }
-  // After an accepted step [t0, t1]: the modes advanced exactly along the step's dense output.
-  template <class UrAt>
-  void after_step(const UrAt& relative_velocity, double t0, double t1) {
-    std::array<double, 5> urx{ur_end_x}, ury{ur_end_y};
-    for (std::size_t i = 1; i < urx.size(); ++i) {
-      const auto ur = relative_velocity(t0 + (t1 - t0) * history_nodes[i]);
-      urx[i] = ur[0];
-      ury[i] = ur[1];
-    }
-    const auto a = advance_modes(kernel, t1 - t0, urx, ury, z);
-    for (std::size_t k = 0; k < modes; ++k) {
-      wz.x[k] = kernel.weight[k] * z.x[k];
-      wz.y[k] = kernel.weight[k] * z.y[k];
-    }
-    asx = a[0], asy = a[1], adx = a[2], ady = a[3];
-    quadratic = true;
-    t_start = t1;
-    ur_end_x = urx.back();
-    ur_end_y = ury.back();
-  }
 };
 
-// BassetHistory for W grains in lanes (flight/lanes.hpp): the per-grain fields are lanes, so that derivatives()
-// is vector code, and lane j is reset, started and advanced after its own accepted steps.
+// The history of W grains in lanes (flight/engine.hpp): the per-grain fields are lanes, so that derivatives() is
+// vector code, and lane j is reset, started and advanced after its own accepted steps. Within a step
+// [t_s, t_s + h] a stage at t_s + tau sees z_k(t_s) decayed exactly plus the step's own history, for du_r/dt linear
+// from its value at t_s to its value at the stage; the latter is unknown, so it enters as a tau-dependent added mass:
+//   (mass + kappa S_b) dv/dt = mass d + kappa (H + S_b a_f),
+//   H = sum_k w_k (e_k z_k + (phi - b2) a_s + tau (b1 - b2) a'_s) + constant (u_r - u_r0),  S_b = sum_k w_k b2
+// (linear in the first step after a reset: b1 for b2, no a'_s), phi, b1, b2 the moments of e^{-lambda s}.
 template <int W>
 struct BassetLanes {
   using L = Lane<W>;
@@ -215,10 +150,12 @@ struct BassetLanes {
   static constexpr std::size_t extra_states = 0;
   static constexpr bool has_history = true;
   static constexpr bool needs_fluid_acceleration = true;
+  static constexpr bool has_sample_jump = false;
+  static constexpr bool composed = false;
 
-  double kappa, mass;
+  double kappa, mass;  // kappa_B; s + C_m + kappa_B fast, what the other terms' sum was divided by
   BassetKernel kernel;
-  std::array<double, modes> w_r;
+  std::array<double, modes> w_r;  // w_k / lambda_k
   L t_start = 0.0;
   struct Modes {
     std::array<L, modes> x{}, y{};
@@ -227,7 +164,9 @@ struct BassetLanes {
   L asx = 0.0, asy = 0.0, adx = 0.0, ady = 0.0;
   LaneMask<W> quadratic{};
   L ur0x = 0.0, ur0y = 0.0, ur_end_x = 0.0, ur_end_y = 0.0;
-  explicit BassetLanes(const BassetHistory& h) : kappa(h.kappa), mass(h.mass), kernel(h.kernel), w_r(h.w_r) {}
+  explicit BassetLanes(const Params& p) : kappa(p.basset), mass(1.0 / p.inv_mass), kernel(p.kernel) {
+    for (std::size_t k = 0; k < modes; ++k) w_r[k] = kernel.weight[k] * kernel.inv_rate[k];
+  }
 
   template <class P, class T>
   [[gnu::always_inline]] void add(const P&, T&, T&) const {}
@@ -235,7 +174,8 @@ struct BassetLanes {
   [[gnu::always_inline]] void derivatives(const P& p, L* d) const {
     basset_detail::basset_derivatives(*this, p, d);
   }
-  // Lane j, at its scalar point p: as BassetHistory's reset, started and after_step.
+  // Lane j restarted at its scalar point p (takeoff, grain collision): modes zero, reference = u_r; then du_r/dt
+  // there from the right-hand side d.
   template <class P>
   void reset(int j, const P& p) {
     basset_detail::basset_reset(*this, j, p);
@@ -245,7 +185,7 @@ struct BassetLanes {
     basset_detail::basset_started(*this, j, p, d);
   }
   // The accepted lanes' modes advanced exactly over their steps [t0, t1] along the dense output of u_r
-  // (ur_at(Lane<W> t)), all lanes at once: BassetHistory::after_step's formulas; the other lanes keep theirs.
+  // (ur_at(Lane<W> t)), all lanes at once; the other lanes keep theirs.
   template <class UrAt>
   void after_steps(const LaneMask<W>& accepted, const UrAt& ur_at, const L& t0, const L& t1) {
     std::array<L, 5> urx{ur_end_x}, ury{ur_end_y};
@@ -269,9 +209,11 @@ struct BassetLanes {
     ur_end_x = select(accepted, urx.back(), ur_end_x);
     ur_end_y = select(accepted, ury.back(), ur_end_y);
   }
-  // At a fluid sample (flight/fluid_sample.hpp): as BassetHistory's.
+  // At a fluid sample at the start of a step (flight/fluid_sample.hpp): dv/dt's change from du_f/dt's jump
+  // (du, dv), and lane j's du_r/dt's jump (dax, day).
   void add_rate_jump(double du, double dv, double* d) const { basset_detail::basset_add_rate_jump(*this, du, dv, d); }
   void restart_rate(int j, double dax, double day) { basset_detail::basset_restart_rate(*this, j, dax, day); }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

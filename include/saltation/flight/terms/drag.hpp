@@ -7,6 +7,7 @@
 #include "saltation/physics/drag.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // The common part of a drag law: its name, the forces.drag value that selects it.
 template <DragLaw Law>
@@ -70,4 +71,5 @@ struct StokesDrag : DragTerm<DragLaw::Stokes> {
   }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -2,6 +2,7 @@
 #include "saltation/flight/terms/term.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // The rule for the "grain collisions" line (both modes; the stochastic one is an event, loop.hpp).
 struct GrainCollisions {
@@ -25,4 +26,5 @@ struct MeanCollisionForce : Memoryless {
   }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -5,6 +5,7 @@
 #include "saltation/flight/turbulent_flow.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // Wiberg-Smith lift (3/4) C_L (u_r,top^2 - u_r,bottom^2) y, u_r taken at y +- D/2
 // (with turbulence, the centre's fluctuation seen scaled by sigma_u there over sigma_u at the centre).
@@ -33,4 +34,5 @@ struct Magnus {
   static void select(const Scene& scene, ForceSelection& selection);
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -5,14 +5,16 @@
 //   active(setup)               whether the scene's right-hand side contains it (runtime, once per scene)
 //   fits<Flow>                  false where it vanishes identically for that flow profile (not instantiated)
 //   Term(params), add(p, ax, ay)  its contribution per unit rho V, scaled, added to (ax, ay)
-// and, for a term with history, extra_states, derivatives() (which may also finish dv/dt), reset(flow, x, t),
-// started(point, d) (the right-hand side at the restart) and after_step(flow, stepper, t0, t1).
+// and, for a term with history, derivatives() (which may also finish dv/dt), reset(j, point) and started(j, point, d)
+// (lane j restarted, with the right-hand side d there) and after_steps(accepted, ur_at, t0, t1).
 #include <cstddef>
 
+#include "saltation/numerics/isa.hpp"
 #include "saltation/flight/setup.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // The grain at one evaluation of the right-hand side, scaled; V is double, or Lane<W> for W grains at once.
 template <class FlowT, class V = double>
@@ -32,16 +34,15 @@ struct Memoryless {
   static constexpr std::size_t extra_states = 0;
   static constexpr bool has_history = false;
   static constexpr bool needs_fluid_acceleration = false;
+  static constexpr bool has_sample_jump = false;  // a part that jumps at a fluid sample (sample_jump)
+  static constexpr bool composed = false;          // several terms composed at run time (compose.hpp)
   template <class FlowT>
   static constexpr bool fits = true;
   template <class P, class V>
   [[gnu::always_inline]] void derivatives(const P&, V*) const {}
-  template <class P>
-  void reset(const P&, double*) {}
-  template <class P>
-  void started(const P&, const double*) {}
-  template <class UrAt>
-  void after_step(const UrAt&, double, double) {}
+  bool sample_jumps() const { return false; }
+  template <class P, class V>
+  void sample_jump(const P&, V&, V&) const {}
 };
 
 // A slot of the right-hand side that holds at most one of T... (the first active one), or always T.
@@ -52,4 +53,5 @@ struct Always {};
 template <class... T>
 struct TermList {};
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

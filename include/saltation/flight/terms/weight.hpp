@@ -2,6 +2,7 @@
 #include "saltation/flight/terms/term.hpp"
 
 namespace saltation::flight {
+SALTATION_ISA_BEGIN
 
 // -(s - 1) G y: always on.
 struct SubmergedWeight : Memoryless {
@@ -17,4 +18,5 @@ struct SubmergedWeight : Memoryless {
   }
 };
 
+SALTATION_ISA_END
 }  // namespace saltation::flight

@@ -1,7 +1,7 @@
 #pragma once
-// One integration loop for a flight, with its stepper, system, events and observers apart (as
-// Boost.odeint keeps them; docs/flight.md). A Stepper has the interface of numerics/integrator.hpp;
-// bench/bench_integrator.cpp instantiates the loop with a second one.
+// The events and observers of the integration loop (flight/engine.hpp), kept apart from its stepper and system as
+// Boost.odeint keeps them (docs/flight.md). Each runs on one lane's dense output through a stepper view with
+// dense(t, i), dense_poly(i), state(), previous_state(), previous_time(), current_time(), limit_next_step(h).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,15 +11,20 @@
 #include <boost/random/exponential_distribution.hpp>
 
 #include "saltation/core/progress.hpp"
-#include "saltation/flight/fluid_sample.hpp"
 #include "saltation/flight/model.hpp"
 #include "saltation/flight/setup.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
-#include "saltation/numerics/integrator.hpp"
+#include "saltation/numerics/isa.hpp"
 #include "saltation/numerics/polynomial.hpp"
 #include "saltation/physics/landing.hpp"
 
 namespace saltation::flight {
+
+// One collision with the grain's mirror image (u, -v), alpha weighted by the approach rate (docs/flight.md);
+// defined once, outside the instruction-set namespace.
+void stochastic_collision(double& u, double& v, const ContactLaw& contact, Engine& engine);
+
+SALTATION_ISA_BEGIN
 
 // The root of g on [lo, hi] from its values there, of opposite signs (an end where g = 0 is the root). The
 // secant method from the linear interpolation, inside a bracket that it keeps, so it never leaves [lo, hi]:
@@ -218,6 +223,7 @@ template <class Stepper>
 // Event: the stochastic grain-collision clock, Poisson arrivals of rate 1 / t_mft (never when off).
 class CollisionClock {
  public:
+  CollisionClock() : gap_(1.0), next_(std::numeric_limits<double>::infinity()) {}
   CollisionClock(const FlightSetup& m, Engine& engine)
       : gap_(m.stochastic ? 1.0 / m.mean_free_time : 1.0),
         next_(m.stochastic ? gap_(engine) : std::numeric_limits<double>::infinity()) {}
@@ -228,37 +234,6 @@ class CollisionClock {
   boost::random::exponential_distribution<double> gap_;
   double next_;
 };
-
-// Event: the fluid seen reaches its next sample time (turbulent flows; nothing at all for a mean flow).
-// Steps end on the samples, where the rate of the interpolated forcing jumps: there the path draws its next
-// sample from the grain's stream and the stepper restarts, as after a collision (docs/flight.md).
-template <class FlowT>
-struct FluidClock {
-  template <class Sys>
-  explicit FluidClock(const Sys&) {}
-  template <class Stepper>
-  [[gnu::always_inline]] void start(Stepper&) const {}
-  template <class Stepper, class Sys>
-  [[gnu::always_inline]] void after_step(const FlightSetup&, Sys&, Stepper&, Engine&, Flight&) const {}
-  void finish(double) const {}
-};
-
-template <>
-struct FluidClock<TurbulentFlow> {
-  const TurbulentFlow& flow;
-  template <class Sys>
-  explicit FluidClock(const Sys& sys) : flow(sys.flow) {}
-  template <class Stepper>
-  void start(Stepper& st) const {
-    st.limit_next_step(flow.path->t_to - st.current_time());
-  }
-  template <class Stepper, class Sys>
-  void after_step(const FlightSetup& m, Sys& sys, Stepper& st, Engine& engine, Flight& f) const;
-  void finish(double t_end) const { flow.path->shift(t_end); }  // the impact time is the next hop's origin
-};
-
-// One collision with the grain's mirror image (u, -v), alpha weighted by the approach rate (docs/flight.md).
-void stochastic_collision(double& u, double& v, const ContactLaw& contact, Engine& engine);
 
 // Observer: the highest centre position, from the root of v_y where it changes sign from + to -.
 struct ApexObserver {
@@ -281,14 +256,16 @@ struct ApexObserver {
   }
 };
 
-// Observer: the takeoff, every accepted step's end and `dense_samples` dense samples per step, in SI.
+// Observer: the takeoff, every accepted step's end and `dense_samples` dense samples per step, in SI (nothing
+// without an observer).
 class TrajectoryRecorder {
  public:
-  TrajectoryRecorder(const FlightSetup& m, const TrajectoryObserver& observer, int dense_samples)
-      : m_(m), observer_(observer), dense_samples_(dense_samples) {}
+  TrajectoryRecorder() = default;
+  TrajectoryRecorder(const FlightSetup& m, const TrajectoryObserver* observer, int dense_samples)
+      : m_(&m), observer_(observer && *observer ? observer : nullptr), dense_samples_(dense_samples) {}
   template <class State>
   void start(const State& x) const {
-    emit(0.0, x[0], x[1], x[2], x[3], true);
+    if (observer_) emit(0.0, x[0], x[1], x[2], x[3], true);
   }
   template <class Stepper>
   [[gnu::always_inline]] void observe(const Stepper& st, double t0, double t1, double t_end) const {
@@ -303,18 +280,17 @@ class TrajectoryRecorder {
 
  private:
   void emit(double t, double px, double py, double pu, double pv, bool end) const {
-    if (observer_)
-      observer_(TrajectorySample{t * m_.T, Vec2(px * m_.D, py * m_.D), Vec2(pu * m_.U, pv * m_.U), end});
+    (*observer_)(TrajectorySample{t * m_->T, Vec2(px * m_->D, py * m_->D), Vec2(pu * m_->U, pv * m_->U), end});
   }
-  const FlightSetup& m_;
-  const TrajectoryObserver& observer_;
-  int dense_samples_;
+  const FlightSetup* m_ = nullptr;
+  const TrajectoryObserver* observer_ = nullptr;
+  int dense_samples_ = 0;
 };
 
 // (The per-step pieces above are forced inline: inside the loop the compiler shares their dense-output
 // evaluations, as it did when they were one function.)
 
-// A hop's first step, the same in the scalar loop and the lanes: a fraction of the takeoff's time scale |v0| / g'
+// A hop's first step: a fraction of the takeoff's time scale |v0| / g'
 // (g' the submerged weight per unit inertia), scaled with the tolerance as a 5(4) pair's step (rtol^(1/5)).
 // It replaces a fixed 0.05 D/U that the controller first had to grow (docs/flight.md), but for the Basset history
 // (its sqrt(t) onset sets the first step) and Verner's 7(6) pair (another order), which keep that start.
@@ -324,48 +300,6 @@ inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
   // |v| without hypot's care: a speed whose square overflows or underflows fails the check below all the same.
   const double h = 0.08 * std::sqrt(vx * vx + vy * vy) / g * m.takeoff_rtol_scale;
   return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
-}
-
-// Error control on position and velocity; history states only act through the velocity.
-template <class Stepper, class Sys>
-Stepper start_stepper(const FlightSetup& m, Sys& sys, const typename Sys::State& x, double t, double h) {
-  Stepper st(m.scene.integrator.rtol, m.scene.integrator.atol, 4);
-  st.initialize(sys, x, t, h);
-  return st;
-}
-
-// A stochastic collision at the clock's time: jump the velocity, reset the history, restart the stepper.
-template <class Stepper, class Sys>
-void collide_and_restart(const FlightSetup& m, Sys& sys, Stepper& st, CollisionClock& clock, Engine& engine,
-                         Flight& f, double last_step) {
-  const double tc = clock.next();
-  typename Sys::State xc;
-  for (std::size_t i = 0; i < Sys::N; ++i) xc[i] = st.dense(tc, i);
-  stochastic_collision(xc[2], xc[3], m.scene.grain_collisions.contact, engine);
-  sys.reset_history(xc, tc);
-  ++f.grain_collisions;
-  f.rhs_evaluations += st.evaluations();
-  st = start_stepper<Stepper>(m, sys, xc, tc, std::max(last_step, 1e-6));
-  clock.advance(engine);
-}
-
-template <class Stepper, class Sys>
-void FluidClock<TurbulentFlow>::after_step(const FlightSetup& m, Sys& sys, Stepper& st, Engine& engine,
-                                           Flight& f) const {
-  FluidPath& path = *flow.path;
-  const double t = st.current_time();
-  if (t >= path.t_to - 1e-12 * std::max(1.0, path.t_to)) {  // the step was limited to end on the sample
-    const typename Sys::State x = st.state();
-    const FluidSample before = path.rate();
-    const OpenChannelTurbulence::Local l = path.next(flow.turbulence, x[1], engine);
-    restart_history_rates(sys, x, t, l, before, path.rate());
-    ++f.fluid_samples;
-    f.rhs_evaluations += st.evaluations();
-    const double h = std::max(t - st.previous_time(), 1e-6);
-    st = start_stepper<Stepper>(m, sys, typename Sys::State(st.state()), t, h);
-    ImpactEvent::limit_next_step(st);
-  }
-  st.limit_next_step(path.t_to - t);
 }
 
 // The hop's results at t_end, in SI.
@@ -379,56 +313,5 @@ void finish(const FlightSetup& m, const Stepper& st, double t_end, double y_max,
   f.mean_velocity = f.duration > 0.0 ? f.length / f.duration : 0.0;
 }
 
-// Flies one hop from the bed's start height: step, then the events in the order impact (within the part of
-// the step before a collision), surface, time limit, collision; the observers see the valid part.
-// `bed` locates the impact: ImpactEvent (the contact plane) or BedContactEvent (the sphere row).
-template <class Stepper, class Sys, class Bed = ImpactEvent>
-Flight integrate_flight(const FlightSetup& m, Sys sys, const Vec2& v0, Engine& engine,
-                        const TrajectoryRecorder& recorder, Bed bed = {}) {
-  Flight f;
-  f.takeoff_velocity = v0;
-  typename Sys::State x{};
-  x[1] = bed.start_height();
-  x[2] = v0.x() / m.U;
-  x[3] = v0.y() / m.U;
-  sys.reset_history(x);
-  Stepper st = start_stepper<Stepper>(m, sys, x, 0.0, takeoff_step(m, x[2], x[3]));
-  recorder.start(x);
-  CollisionClock clock(m, engine);
-  const FluidClock<typename Sys::Flow> fluid(sys);
-  fluid.start(st);
-  ApexObserver apex{x[1]};
-  double t_end = 0.0;
-  for (;;) {
-    if (interrupt_requested()) throw Interrupted();  // between steps: one hop may run for minutes
-    if (f.steps >= m.scene.integrator.max_steps || st.step(sys) != StepStatus::Accepted) {
-      f.status = FlightStatus::StepFailure;
-      break;
-    }
-    ++f.steps;
-    const double t0 = st.previous_time(), t1 = st.current_time();
-    sys.after_step(st, t0, t1);
-    const bool collides = clock.next() <= t1;
-    const ImpactEvent impact = bed.locate_in(st, t0, collides ? clock.next() : t1);
-    t_end = impact.t;
-    apex.observe(st, t0, t_end);
-    recorder.observe(st, t0, t1, t_end);
-    if (impact.landed) {
-      f.status = FlightStatus::Landed;
-      bed.record(st, t_end, f);
-      break;
-    }
-    if (const auto status = surface_or_time_limit(m, st, t_end)) {
-      f.status = *status;
-      break;
-    }
-    bed.limit_next_step(st);
-    if (collides) collide_and_restart(m, sys, st, clock, engine, f, t1 - t0);
-    fluid.after_step(m, sys, st, engine, f);
-  }
-  finish(m, st, t_end, apex.y_max, f);
-  fluid.finish(t_end);
-  return f;
-}
-
+SALTATION_ISA_END
 }  // namespace saltation::flight

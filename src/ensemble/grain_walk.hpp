@@ -1,0 +1,44 @@
+#pragma once
+// A grain's walk over its hops on the bed (docs/model.md, "Bed"): takeoff, flight, splash or deposition and rest.
+#include <cstdint>
+#include <optional>
+
+#include "saltation/ensemble/ensemble.hpp"
+#include "saltation/ensemble/entrainment.hpp"
+
+namespace saltation::detail {
+
+// One grain's walk over its hops, taken apart so that the engine's lanes can fly them (schedule.cpp): the next
+// takeoff, then land() with the flight.
+class GrainWalk {
+ public:
+  GrainWalk(const Scene& scene, const Entrainment& entrainment, const Vec2& takeoff, std::uint64_t hops,
+            Engine& engine, FluidPath fluid)
+      : scene_(scene), entrainment_(entrainment), engine_(engine), fluid_(std::move(fluid)), v_(takeoff), hops_(hops),
+        place_(scene.bed.law.angle_pdf == CollisionAnglePdf::LandingPosition ? random_bed_place(engine)
+                                                                                : BedPlace{}) {}
+  bool wants_hop() const { return !ended_ && i_ < hops_; }
+  const Vec2& takeoff() const { return v_; }
+  FluidPath& fluid() { return fluid_; }
+  const BedPlace& place() const { return place_; }  // the bed row under the grain
+  std::uint64_t hops_flown() const { return i_; }
+  void stop() { ended_ = true; }
+
+  // Completes a hop from its flight: the splash, a deposition's rest, the values.
+  Hop land(const Flight& flight);
+
+
+ private:
+  const Scene& scene_;
+  const Entrainment& entrainment_;
+  Engine& engine_;
+  FluidPath fluid_;
+  Vec2 v_;
+  std::optional<double> takeoff_angle_;  // takeoff_angle(v_) when known
+  std::uint64_t hops_, i_ = 0;
+  BedPlace place_;
+  StartKind start_ = StartKind::Entrainment;
+  bool ended_ = false;
+};
+
+}  // namespace saltation::detail
