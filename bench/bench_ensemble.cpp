@@ -1,13 +1,13 @@
 // Ensemble benchmark (not a test): hops per second per thread, RHS evaluations per hop and the
 // parallel efficiency of run_ensemble on the default scene and its variants, at 1 and 2 threads.
 //   bench_ensemble [SCENE] [--seconds T] [--lanes-only]   (default experiments/default.toml, ~T = 1 s per run)
-// First the scalar engine next to the lanes (integrator.lanes = -1, 4 = AVX2 and 0 = the widest; issue 9
-// point 5, docs/performance.md "Lane widths"), each with its issue 9 target met or missed: hops per CPU-second,
-// CPU ns per right-hand-side evaluation per grain (the whole run's CPU time over its evaluations), evaluations
-// per hop, efficiency at 2 threads; then the variants table. Each measurement is the best of 3 runs, the 1- and
-// 2-thread runs alternating (the machine's speed drifts); grains are scaled per variant so that one run takes
-// about T seconds. The variants' targets (issue 3, point 15): >= 100,000 hops/s per core without Basset at
-// rtol 1e-6, efficiency >= 0.9.
+// First the engine at widths 1 (scalar), 4 (AVX2) and the widest (integrator.lanes = 1, 4, 0; docs/performance.md
+// "Lane widths"), each with its speed target met or missed: hops per CPU-second, CPU ns per right-hand-side
+// evaluation per grain (the whole run's CPU time over its evaluations), evaluations per hop, the speed over width 1
+// in the same run (blind to the machine's drift), efficiency at 2 threads; then the variants table, whose term
+// sets outside the compiled ones run on the runtime-composed right-hand side (the engine column says so). Each
+// measurement is the best of 3 runs, the 1- and 2-thread runs alternating (the machine's speed drifts); grains are scaled per
+// variant so that one run takes about T seconds.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -62,14 +62,14 @@ void size_to(Scene& scene, double seconds) {
   scene.ensemble.grains = std::max<std::uint64_t>(64, static_cast<std::uint64_t>(seconds / per_grain));
 }
 
-// The issue 9 point 5 target of a case at `lanes` (0 = the widest, 4 = AVX2), or 0 where there is none.
+// The speed target of a case at `lanes` (0 = the widest, 4 = AVX2), or 0 where there is none.
 double target(double avx512, double avx2, int lanes) { return lanes == 4 ? avx2 : lanes == 0 ? avx512 : 0.0; }
 
 void scalar_versus_lanes(const std::string& scene_path, double seconds) {
   struct Case {
     const char* name;
     std::vector<std::string> overrides;
-    double target_avx512, target_avx2;  // hops per CPU-second of one thread (issue 9, point 5)
+    double target_avx512, target_avx2;  // hops per CPU-second of one thread
   };
   const std::vector<Case> cases = {
       {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}, 0.0, 0.0},
@@ -81,18 +81,18 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}, 1.5e5, 0.0},
       {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}, 1.5e5, 0.0},
   };
-  std::printf("scalar engine vs lanes; hops/s and ns/eval per CPU-second of one thread; targets: issue 9 point 5\n");
+  std::printf("lane widths; hops/s and ns/eval per CPU-second of one thread\n");
   std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s %14s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
-              "x scalar", "effic.", "cpu-eff.", "target");
+              "x width1", "effic.", "cpu-eff.", "target");
   for (const Case& c : cases) {
-    double scalar = 0.0;  // the case's scalar engine: the ratio to it is blind to the machine's drift
-    for (const int lanes : {-1, 4, 0}) {
+    double scalar = 0.0;  // the case's width 1: the ratio to it is blind to the machine's drift
+    for (const int lanes : {1, 4, 0}) {
       Scene scene = load_scene(scene_path, c.overrides);
       if (lanes == 4 && !__builtin_cpu_supports("avx2")) continue;
       scene.integrator.lanes = lanes;
       size_to(scene, seconds);
       const auto [one, two] = measure(scene);
-      if (lanes == -1) scalar = one.hops_per_cpu_second;
+      if (lanes == 1) scalar = one.hops_per_cpu_second;
       const double goal = target(c.target_avx512, c.target_avx2, lanes);
       const std::string verdict = goal <= 0.0 ? "-"
                                   : std::to_string(static_cast<long>(goal / 1000)) + "k " +
@@ -104,7 +104,7 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       std::fflush(stdout);
     }
   }
-  std::printf("parallel efficiency target (point 5): effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n\n");
+  std::printf("parallel efficiency target: effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n\n");
 }
 }  // namespace
 
@@ -142,16 +142,16 @@ int main(int argc, char** argv) {
       {"mean-force, C = 1e-4 (dilute)", {"grain_collisions.mode=mean-force", "grain_collisions.concentration=1e-4"}},
   };
   std::printf("efficiency = wall hops/s at 2 threads / (2 x at 1 thread); cpu-eff. = the same per CPU second\n");
-  std::printf("%-40s %7s %13s %13s %8s %7s %8s %8s\n", "variant", "rtol", "hops/s 1 thr", "hops/s/thr 2",
-              "rhs/hop", "effic.", "cpu-eff.", "skipped");
+  std::printf("%-40s %7s %13s %13s %8s %7s %8s %8s  %s\n", "variant", "rtol", "hops/s 1 thr", "hops/s/thr 2",
+              "rhs/hop", "effic.", "cpu-eff.", "skipped", "engine");
   for (const Variant& v : variants) {
     Scene scene = load_scene(scene_path, v.overrides);
     size_to(scene, seconds);
     const auto [one, two] = measure(scene);
-    std::printf("%-40s %7.0e %13.0f %13.0f %8.1f %7.3f %8.3f %8s\n", v.name, scene.integrator.rtol,
+    std::printf("%-40s %7.0e %13.0f %13.0f %8.1f %7.3f %8.3f %8s  %s\n", v.name, scene.integrator.rtol,
                 one.hops_per_second, two.hops_per_second / 2.0, one.rhs_per_hop,
                 two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
-                one.skipped_dilute ? "dilute" : "-");
+                one.skipped_dilute ? "dilute" : "-", one.engine.c_str());
     std::fflush(stdout);
   }
   return 0;

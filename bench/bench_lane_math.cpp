@@ -1,4 +1,4 @@
-// Vector exp and log from the libraries in Debian next to saltation's lane_math (issue 9 point 4, "measure and
+// Vector exp and log from the libraries in Debian next to saltation's lane_math ("measure and
 // choose"; docs/performance.md): CPU ns per 8 doubles, the worst error in ulp against long double, and whether a
 // library gives the same bits with AVX2 (4 lanes) as with AVX-512 (8 lanes) and as its scalar code, which the
 // lanes engine needs (its widths 1, 2, 4 and 8 are bit-identical). Run: build/bench_lane_math [--seconds S].

@@ -21,7 +21,8 @@ FlightEngine choose_engine(const flight::FlightSetup& setup) {
   if (requested == 0)
     while (width > 1 && setup.scene.ensemble.grains < 2 * static_cast<std::uint64_t>(width)) width /= 2;
   FlightEngine e{flight::make_lane_runner(setup, width), ""};
-  e.description = fmt::format("lanes: {} ({})", width, flight::lane_isa(width));
+  e.description = fmt::format("lanes: {} ({}){}", width, flight::lane_isa(width),
+                              e.lanes->specialised() ? "" : ", composed terms");
   return e;
 }
 

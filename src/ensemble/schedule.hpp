@@ -47,7 +47,7 @@ inline int capped_threads(int requested, const RankShare& share) {
 // The engine's runner at the width of integrator.lanes (0: the widest the CPU has, narrower for few grains).
 struct FlightEngine {
   std::unique_ptr<flight::LaneRunner> lanes;
-  std::string description;  // "lanes: 8 (avx512)"
+  std::string description;  // "lanes: 8 (avx512)", with ", composed terms" for the runtime-composed right-hand side
 };
 FlightEngine choose_engine(const flight::FlightSetup& setup);
 

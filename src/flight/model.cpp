@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <boost/random/exponential_distribution.hpp>
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "saltation/config/derived.hpp"
@@ -35,6 +36,10 @@ void stochastic_collision(double& u, double& v, const ContactLaw& contact, Engin
                            : collide(mirror, grain, 1.0, 1.0, alpha, contact).v2;
   u = out.x();
   v = out.y();
+}
+
+double exponential_draw(double mean, Engine& engine) {
+  return boost::random::exponential_distribution<double>(1.0 / mean)(engine);
 }
 
 namespace {
@@ -126,7 +131,10 @@ SaltationModel& SaltationModel::operator=(SaltationModel&&) noexcept = default;
 
 const Scene& SaltationModel::scene() const { return impl_->setup.scene; }
 
-std::vector<std::string> SaltationModel::terms() const { return impl_->runner->terms(); }
+std::vector<std::string> SaltationModel::terms() const {
+  const flight::TermNames names = impl_->runner->terms();
+  return {names.names.begin(), names.names.begin() + names.count};
+}
 
 Flight SaltationModel::fly(const Vec2& v0, Engine& engine, const TrajectoryObserver& observer,
                            int dense_samples, const BedPlace& place) const {

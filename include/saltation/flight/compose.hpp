@@ -3,12 +3,11 @@
 // run time; a term set of SpecialisedSets runs on a System compiled for exactly those terms, every other set on
 // the runtime-composed one (DynamicTerms: one call per lane block over the active terms), as LAMMPS keeps
 // accelerated variants beside generic styles. Both add the terms in RhsSlots order, so they give the same bits.
+#include <algorithm>
 #include <array>
 #include <memory>
-#include <string>
 #include <tuple>
 #include <type_traits>
-#include <vector>
 
 #include "saltation/flight/engine.hpp"
 #include "saltation/flight/system.hpp"
@@ -27,32 +26,47 @@ constexpr int term_id() {
     return term_id<T, I + 1>();
 }
 
+// A term set as ids in summation order (a fixed array: no container code in the engine's units).
+struct TermIds {
+  std::array<int, std::tuple_size_v<AllTerms>> ids{};
+  std::size_t count = 0;
+  void add(int id) { ids[count++] = id; }
+  bool has(int id) const { return std::find(ids.begin(), ids.begin() + count, id) != ids.begin() + count; }
+  bool operator==(const TermIds& o) const { return count == o.count && std::equal(ids.begin(), ids.begin() + count, o.ids.begin()); }
+};
+template <class... Terms>
+TermIds ids_of() {
+  TermIds t;
+  (t.add(term_id<Terms>()), ...);
+  return t;
+}
+
 // The ids of the scene's active terms for the flow FlowT, in summation order.
 template <class FlowT>
 struct ActiveTerms {
-  static std::vector<int> of(const FlightSetup& m) {
-    std::vector<int> ids;
+  static TermIds of(const FlightSetup& m) {
+    TermIds ids;
     add(m, ids, RhsSlots{});
     return ids;
   }
 
  private:
   template <class... Slots>
-  static void add(const FlightSetup& m, std::vector<int>& ids, TermList<Slots...>) {
+  static void add(const FlightSetup& m, TermIds& ids, TermList<Slots...>) {
     (slot(m, ids, Slots{}), ...);
   }
   template <class T>
-  static void slot(const FlightSetup&, std::vector<int>& ids, Always<T>) {
-    ids.push_back(term_id<T>());
+  static void slot(const FlightSetup&, TermIds& ids, Always<T>) {
+    ids.add(term_id<T>());
   }
   template <class... Alts>
-  static void slot(const FlightSetup& m, std::vector<int>& ids, Alternatives<Alts...>) {
+  static void slot(const FlightSetup& m, TermIds& ids, Alternatives<Alts...>) {
     bool chosen = false;
     const auto consider = [&](auto* alt) {
       using T = std::remove_pointer_t<decltype(alt)>;
       if constexpr (T::template fits<FlowT>)
         if (!chosen && T::active(m)) {
-          ids.push_back(term_id<T>());
+          ids.add(term_id<T>());
           chosen = true;
         }
     };
@@ -68,8 +82,8 @@ class DynamicTerms : public Memoryless {
   static constexpr bool has_sample_jump = true;
   static constexpr bool composed = true;
 
-  DynamicTerms(const Params& p, const std::vector<int>& ids) : all_(make_all(p, std::make_index_sequence<kCount>{})) {
-    for (const int id : ids) enlist(id, std::make_index_sequence<kCount>{});
+  DynamicTerms(const Params& p, const TermIds& ids) : all_(make_all(p, std::make_index_sequence<kCount>{})) {
+    for (std::size_t k = 0; k < ids.count; ++k) enlist(ids.ids[k], std::make_index_sequence<kCount>{});
   }
   template <class V>
   [[gnu::always_inline]] void add(const Point<FlowT, V>& p, V& ax, V& ay) const {
@@ -82,7 +96,9 @@ class DynamicTerms : public Memoryless {
   void sample_jump(const P& p, V& ax, V& ay) const {
     if (added_mass_) std::get<FluidAcceleration>(all_).add(p, ax, ay);
   }
-  void names(std::vector<std::string>& out) const { out.insert(out.end(), names_.begin(), names_.end()); }
+  void names(TermNames& out) const {
+    for (int k = 0; k < count_; ++k) out.add(names_[k]);
+  }
 
  private:
   using Memoryless_ = std::tuple<SubmergedWeight, StandardDrag, StokesDrag, WibergSmithLift, FluidAcceleration,
@@ -109,7 +125,7 @@ class DynamicTerms : public Memoryless {
           scalar_[count_] = &call<i, double>;
           lanes_[count_] = &call<i, Lane<W>>;
           ++count_;
-          names_.push_back(T::name);
+          names_[count_ - 1] = T::name;
           added_mass_ = added_mass_ || std::is_same_v<T, FluidAcceleration>;
         }
     };
@@ -128,7 +144,7 @@ class DynamicTerms : public Memoryless {
   std::array<Call<Lane<W>>, kCount> lanes_{};
   int count_ = 0;
   bool added_mass_ = false;
-  std::vector<std::string> names_;
+  std::array<const char*, kCount> names_{};
 };
 
 // The term sets compiled as they are: those of the shipped and validation scenes (docs/performance.md).
@@ -156,10 +172,10 @@ struct Compose {
   // The specialised set that matches the active ids, or the runtime-composed system.
   template <class FlowT>
   static std::unique_ptr<LaneRunner> make(const FlightSetup& m, const FlowT& flow) {
-    const std::vector<int> ids = ActiveTerms<FlowT>::of(m);
+    const TermIds ids = ActiveTerms<FlowT>::of(m);
     if constexpr (std::is_same_v<Stepper<4, W, 4>, DormandPrince<4, W, 4>>)
       if (auto r = specialised(m, flow, ids, static_cast<SpecialisedSets*>(nullptr))) return r;
-    const bool basset = !ids.empty() && ids.back() == term_id<BassetHistory>();
+    const bool basset = ids.has(term_id<BassetHistory>());
     const Params& p = m.params;
     if (basset) {
       using Sys = System<FlowT, DynamicTerms<FlowT, W>, BassetLanes<W>>;
@@ -171,17 +187,17 @@ struct Compose {
 
  private:
   template <class FlowT, class... Sets>
-  static std::unique_ptr<LaneRunner> specialised(const FlightSetup& m, const FlowT& flow, const std::vector<int>& ids,
+  static std::unique_ptr<LaneRunner> specialised(const FlightSetup& m, const FlowT& flow, const TermIds& ids,
                                                  std::tuple<Sets...>*) {
     std::unique_ptr<LaneRunner> r;
     ((r = r ? std::move(r) : matching(m, flow, ids, static_cast<Sets*>(nullptr))), ...);
     return r;
   }
   template <class FlowT, class SetFlow, class... Terms>
-  static std::unique_ptr<LaneRunner> matching(const FlightSetup& m, const FlowT& flow, const std::vector<int>& ids,
+  static std::unique_ptr<LaneRunner> matching(const FlightSetup& m, const FlowT& flow, const TermIds& ids,
                                               Specialised<SetFlow, Terms...>*) {
     if constexpr (std::is_same_v<FlowT, SetFlow>) {
-      if (ids == std::vector<int>{term_id<Terms>()...}) {
+      if (ids == ids_of<Terms...>()) {
         using Sys = System<FlowT, typename LaneTerm<Terms, W>::type...>;
         return std::make_unique<RunnerOf<Stepper, W, Sys>>(Sys(flow, m.params, typename LaneTerm<Terms, W>::type(m.params)...), true);
       }

@@ -262,7 +262,7 @@ struct RunnerOf final : LaneRunner {
     Flights<Stepper<Sys::N, W, 4>, Sys>(m, sys).run(feeder);
   }
   int width() const override { return W; }
-  std::vector<std::string> terms() const override { return sys.names(); }
+  TermNames terms() const override { return sys.names(); }
   bool specialised() const override { return compiled_set; }
 };
 

@@ -8,7 +8,6 @@
 #include <limits>
 #include <optional>
 #include <type_traits>
-#include <boost/random/exponential_distribution.hpp>
 
 #include "saltation/core/progress.hpp"
 #include "saltation/flight/model.hpp"
@@ -23,6 +22,8 @@ namespace saltation::flight {
 // One collision with the grain's mirror image (u, -v), alpha weighted by the approach rate (docs/flight.md);
 // defined once, outside the instruction-set namespace.
 void stochastic_collision(double& u, double& v, const ContactLaw& contact, Engine& engine);
+// An exponential deviate of the given mean from the grain's stream (the generator's code stays baseline).
+double exponential_draw(double mean, Engine& engine);
 
 SALTATION_ISA_BEGIN
 
@@ -223,16 +224,16 @@ template <class Stepper>
 // Event: the stochastic grain-collision clock, Poisson arrivals of rate 1 / t_mft (never when off).
 class CollisionClock {
  public:
-  CollisionClock() : gap_(1.0), next_(std::numeric_limits<double>::infinity()) {}
+  CollisionClock() = default;
   CollisionClock(const FlightSetup& m, Engine& engine)
-      : gap_(m.stochastic ? 1.0 / m.mean_free_time : 1.0),
-        next_(m.stochastic ? gap_(engine) : std::numeric_limits<double>::infinity()) {}
+      : mean_(m.mean_free_time), next_(m.stochastic ? exponential_draw(mean_, engine) : kNever) {}
   double next() const { return next_; }
-  void advance(Engine& engine) { next_ += gap_(engine); }
+  void advance(Engine& engine) { next_ += exponential_draw(mean_, engine); }
 
  private:
-  boost::random::exponential_distribution<double> gap_;
-  double next_;
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  double mean_ = 1.0;
+  double next_ = kNever;
 };
 
 // Observer: the highest centre position, from the root of v_y where it changes sign from + to -.

@@ -2,10 +2,10 @@
 // The flight engine's interface (docs/flight.md, "Engine"): flights handed to W lanes at once by a feeder, at any
 // width 1, 2, 4 or 8; width 1 is the scalar engine, and every width gives the same bits. The engine itself
 // (flight/engine.hpp) is compiled once per width and stepper, each unit for its instruction set.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
-#include <string>
-#include <vector>
 
 #include "saltation/flight/model.hpp"
 #include "saltation/flight/setup.hpp"
@@ -24,6 +24,14 @@ struct FlightJob {
   int dense_samples = 0;
 };
 
+// The right-hand side's terms, in summation order (a fixed array: the engine's units instantiate no container code
+// outside their instruction-set namespace, docs/architecture.md).
+struct TermNames {
+  std::array<const char*, 8> names{};
+  int count = 0;
+  void add(const char* name) { names.at(static_cast<std::size_t>(count++)) = name; }
+};
+
 // Hands out flights to lanes and takes them back (implemented by the ensemble).
 class LaneFeeder {
  public:
@@ -38,7 +46,7 @@ struct LaneRunner {
   virtual ~LaneRunner() = default;
   virtual void fly(const FlightSetup& m, LaneFeeder& feeder) const = 0;
   virtual int width() const = 0;
-  virtual std::vector<std::string> terms() const = 0;  // the right-hand side's terms, in summation order
+  virtual TermNames terms() const = 0;
   virtual bool specialised() const = 0;                // a compiled term set, not the runtime-composed one
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "saltation/numerics/isa.hpp"
+#include "saltation/flight/runner.hpp"
 #include "saltation/flight/terms.hpp"
 
 namespace saltation::flight {
@@ -16,11 +17,11 @@ SALTATION_ISA_BEGIN
 
 // A term's line(s) in `saltation check`: its name, or the names of the terms it composes.
 template <class T>
-void term_names(const T& term, std::vector<std::string>& out) {
+void term_names(const T& term, TermNames& out) {
   if constexpr (T::composed)
     term.names(out);
   else
-    out.push_back(T::name);
+    out.add(T::name);
 }
 
 template <class FlowT, class... Terms>
@@ -81,8 +82,8 @@ struct System {
     each_history_term([&](auto& term) { term.started(j, p, d.data()); });
   }
 
-  std::vector<std::string> names() const {
-    std::vector<std::string> out;
+  TermNames names() const {
+    TermNames out;
     std::apply([&](const auto&... term) { (term_names(term, out), ...); }, terms);
     return out;
   }
