@@ -114,7 +114,8 @@ if(SALTATION_MPI)
   target_compile_definitions(saltation_ensemble PRIVATE SALTATION_WITH_MPI OMPI_SKIP_MPICXX=1)
 endif()
 saltation_layer(io
-  SOURCES src/io/h5file.cpp src/io/hdf5_io.cpp src/io/report.cpp src/io/study_index.cpp src/io/sweep.cpp src/io/table.cpp
+  SOURCES src/io/ensemble_file.cpp src/io/h5file.cpp src/io/output_common.cpp src/io/report.cpp src/io/study_index.cpp
+          src/io/sweep.cpp src/io/table.cpp src/io/trajectory_file.cpp
   LINKS saltation_ensemble HDF5::HDF5 ${HDF5_HL_LIBRARIES})
 
 # The CLI: src/cli/*.cpp only parse arguments and call the library.

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <vector>
 
+#include "output_common.hpp"
 #include "saltation/config/derived.hpp"
 #include "saltation/config/schema.hpp"
+#include "saltation/core/format.hpp"
 #include "saltation/flight/forces.hpp"
 #include "saltation/ensemble/ensemble.hpp"
 
@@ -94,6 +96,92 @@ Json check_json(const Scene& scene, const std::string& origin) {
     terms.push_back({{"name", t.name}, {"active", t.active}, {"reason", t.reason}});
   return {{"scene", origin}, {"valid", true}, {"keys", std::move(keys)}, {"derived", std::move(derived)},
           {"force_terms", std::move(terms)}, {"engine", flight_engine(scene)}};
+}
+
+namespace {
+Json rest_summary(const RestStats& rest) {
+  const double mean = rest.moments.mean_or_nan();
+  return {{"n", rest.moments.n}, {"mean_D_ustar", mean}, {"stderr_D_ustar", rest.stderr_of_mean},
+          {"std_D_ustar", rest.moments.std()}, {"mean_s", mean * rest.time_scale},
+          {"stayed_at_rest", rest.stayed_at_rest}};
+}
+}  // namespace
+
+Json ensemble_summary(const EnsembleResult& r) {
+  Json quantities = Json::object();
+  for (const auto& s : r.quantities)
+    quantities[to_string(s.quantity)] = {{"units", units_of(s.quantity)}, {"mean", s.moments.mean_or_nan()},
+                                         {"std", s.moments.std()}, {"stderr", s.stderr_of_mean},
+                                         {"n", s.moments.n}, {"nonfinite", s.nonfinite}};
+  Json correlations = Json::object();
+  for (int j = 0; j < kJointCount; ++j) correlations[joint_name(j)] = r.joint[j].moments.correlation();
+  Json outcomes = Json::object();
+  for (int k = 0; k < kOutcomeCount; ++k) outcomes[to_string(static_cast<Outcome>(k))] = r.outcomes[k];
+  outcomes["reentrainment"] = r.reentrainments;
+  const double hops = static_cast<double>(r.hops_flown);
+  return {{"grains", r.grains},
+          {"hops_per_grain", r.hops_per_grain},
+          {"burn_in", r.burn_in},
+          {"seed", r.seed},
+          {"quantities", quantities},
+          {"velocity_flux", {{"units", "u*"}, {"value", r.velocity_flux.value}, {"stderr", r.velocity_flux.stderr_of_value}}},
+          {"correlations", correlations},
+          {"rest_time", rest_summary(r.rest)},
+          {"outcomes", outcomes},
+          {"hops_flown", r.hops_flown},
+          {"rhs_evaluations_per_hop", r.hops_flown > 0 ? Json(static_cast<double>(r.rhs_evaluations) / hops) : Json()},
+          {"grain_collisions_skipped_dilute", r.grain_collisions_skipped_dilute},
+          {"threads", r.threads},
+          {"engine", r.engine},
+          {"ranks", r.ranks},
+          {"wall_time_s", r.wall_time_s},
+          {"hops_per_second", r.wall_time_s > 0.0 ? Json(hops / r.wall_time_s) : Json()}};
+}
+
+std::string run_report(const EnsembleResult& r, const std::string& output) {
+  std::string out = fmt::format("{} grains x {} hops (+{} burn-in) -> {}\n", r.grains, r.hops_per_grain, r.burn_in, output);
+  out += fmt::format("  {:<21} {:>14} {:>12} {:>12} {:>10}\n", "quantity", "mean", "stderr", "std", "n");
+  for (const auto& s : r.quantities) {
+    const std::string name = std::string(to_string(s.quantity)) + " [" + units_of(s.quantity) + "]";
+    out += fmt::format("  {:<21} {:>14} {:>12} {:>12} {:>10}\n", name, format_number(s.moments.mean_or_nan(), 6),
+                       format_number(s.stderr_of_mean, 3), format_number(s.moments.std(), 4), s.moments.n);
+  }
+  out += fmt::format("  {:<21} {:>14} {:>12}   (total length / total flight time)\n", "velocity_flux [u*]",
+                     format_number(r.velocity_flux.value, 6), format_number(r.velocity_flux.stderr_of_value, 3));
+  out += fmt::format("  correlations: incidence_takeoff r={} length_height r={}\n",
+                     format_number(r.joint[0].moments.correlation(), 3), format_number(r.joint[1].moments.correlation(), 3));
+  out += "  outcomes:";
+  for (int k = 0; k < kOutcomeCount; ++k) out += fmt::format(" {}={}", to_string(static_cast<Outcome>(k)), r.outcomes[k]);
+  out += fmt::format(" reentrainment={}\n", r.reentrainments);
+  if (r.rest.moments.n > 0 || r.rest.stayed_at_rest > 0)
+    out += fmt::format("  rest before re-entrainment: mean {} D/u* = {} s (stderr {} D/u*), n={}, stayed_at_rest={}\n",
+                       format_number(r.rest.moments.mean_or_nan(), 4),
+                       format_number(r.rest.moments.mean_or_nan() * r.rest.time_scale, 4),
+                       format_number(r.rest.stderr_of_mean, 3), r.rest.moments.n, r.rest.stayed_at_rest);
+  if (r.grain_collisions_skipped_dilute) out += "  grain-grain collisions skipped: dilute regime (C < 1e-3)\n";
+  const double rate = r.wall_time_s > 0.0 ? static_cast<double>(r.hops_flown) / r.wall_time_s : 0.0;
+  const std::string ranks = r.ranks > 1 ? fmt::format("{} ranks x ", r.ranks) : "";
+  out += fmt::format("  {} s wall, {} hops/s on {}{} threads, {}\n", format_number(r.wall_time_s, 3),
+                     format_number(rate, 4), ranks, r.threads, r.engine);
+  return out;
+}
+
+Json trajectory_summary(const Trajectory& tr) {
+  Json hops = Json::array();
+  for (const auto& h : tr.hops) {
+    const bool landed = h.flight.status == FlightStatus::Landed;
+    hops.push_back({{"outcome", to_string(h.outcome)},
+                    {"length_D", value(h, Quantity::Length)},
+                    {"height_D", value(h, Quantity::Height)},
+                    {"height_centre_D", value(h, Quantity::HeightCentre)},
+                    {"start", to_string(h.start)},
+                    {"duration_s", value(h, Quantity::Duration)},
+                    {"takeoff_deg", value(h, Quantity::TakeoffAngle)},
+                    {"incidence_deg", landed ? Json(value(h, Quantity::IncidenceAngle)) : Json()},
+                    {"collision_deg", landed ? Json(value(h, Quantity::CollisionAngle)) : Json()},
+                    {"velocity_ustar", value(h, Quantity::Velocity)}});
+  }
+  return {{"hops", hops}};
 }
 
 }  // namespace saltation

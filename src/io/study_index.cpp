@@ -14,7 +14,7 @@
 #include "saltation/ensemble/warnings.hpp"
 #include "saltation/core/errors.hpp"
 #include "saltation/core/files.hpp"
-#include "saltation/io/hdf5_io.hpp"
+#include "saltation/io/ensemble_file.hpp"
 
 namespace saltation {
 

@@ -15,9 +15,11 @@
 #include "saltation/ensemble/ensemble.hpp"
 #include "saltation/core/build_info.hpp"
 #include "saltation/core/errors.hpp"
+#include "saltation/io/ensemble_file.hpp"
 #include "saltation/io/h5file.hpp"
-#include "saltation/io/hdf5_io.hpp"
+#include "saltation/io/report.hpp"
 #include "saltation/io/table.hpp"
+#include "saltation/io/trajectory_file.hpp"
 #include "saltation/config/scene.hpp"
 #include "../test_support.hpp"
 
