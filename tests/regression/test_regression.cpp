@@ -1,65 +1,86 @@
-// OpenMC-style regression test: the shipped scenes at a fixed seed and a small size must reproduce the
-// means and outcome counts stored in tests/regression/reference.json, so that any change in results is
-// seen and has to be accepted on purpose (scripts/update_regression_reference.sh "why").
+// OpenMC-style regression test: every regression scene (the shipped experiments/*.toml and one small scene
+// per feature in tests/regression/scenes/) at a fixed seed must reproduce the means and counts stored in
+// tests/regression/reference.json, so that any change in results is seen and has to be accepted on
+// purpose (scripts/update_regression_reference.sh "why").
 #include <catch2/catch.hpp>
 
-#include <filesystem>
-#include <fstream>
+#include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
-#include <nlohmann/json.hpp>
+#include <vector>
 
-#include "saltation/config/quantities.hpp"
+#include "regression_scenes.hpp"
+#include "saltation/config/scene.hpp"
 #include "saltation/ensemble/ensemble.hpp"
+#include "saltation/io/hdf5_io.hpp"
 
 using namespace saltation;
+using nlohmann::json;
 
 namespace {
-const std::string kSource = SALTATION_SOURCE_DIR;
 
-nlohmann::json reference() {
-  std::ifstream in(kSource + "/tests/regression/reference.json");
-  REQUIRE(in);
-  return nlohmann::json::parse(in);
+std::vector<std::string> missing_from(const std::set<std::string>& names, const std::set<std::string>& in) {
+  std::vector<std::string> missing;
+  for (const std::string& name : names)
+    if (!in.count(name)) missing.push_back(name);
+  return missing;
 }
 
-EnsembleResult run_shipped(const std::string& name, const nlohmann::json& run) {
-  const std::vector<std::string> size = {"ensemble.grains=" + run.at("grains").dump(),
-                                         "ensemble.hops=" + run.at("hops").dump(),
-                                         "ensemble.seed=" + run.at("seed").dump()};
+// The scene's `saltation run --json` summary (the JSON text, so a non-finite mean reads as null).
+Json run_summary(const std::string& scene, const json& ref) {
   RunOptions options;
-  options.threads = 2;
-  return run_ensemble(load_scene(kSource + "/experiments/" + name + ".toml", size), options);
+  options.threads = ref.at("threads").get<int>();
+  const Scene s = load_scene(regression::kSourceDir + "/" + scene, regression::overrides(ref, scene));
+  return Json::parse(ensemble_summary(run_ensemble(s, options)).dump());
 }
+
+double number_or_nan(const Json& v) { return v.is_number() ? v.get<double>() : std::nan(""); }
+
+void check_means(const json& expected, const Json& summary, double tolerance) {
+  for (const auto& [pointer, mean] : expected.items()) {
+    const Json& actual = summary.at(json::json_pointer(pointer));
+    if (mean.is_null()) {
+      INFO("mean " << pointer);
+      CHECK(actual.is_null());
+      continue;
+    }
+    const double got = number_or_nan(actual), want = mean.get<double>();
+    INFO("mean " << pointer << ", relative deviation " << (got - want) / want);
+    CHECK(got == Approx(want).epsilon(tolerance));
+  }
+}
+
+void check_counts(const json& expected, const Json& summary) {
+  for (const auto& [pointer, count] : expected.items()) {
+    INFO("count " << pointer);
+    CHECK(summary.at(json::json_pointer(pointer)).get<std::uint64_t>() == count.get<std::uint64_t>());
+  }
+}
+
 }  // namespace
 
-TEST_CASE("regression: every shipped scene has a reference", "[regression]") {
-  const nlohmann::json ref = reference();
-  std::set<std::string> shipped;
-  for (const auto& entry : std::filesystem::directory_iterator(kSource + "/experiments"))
-    if (entry.path().extension() == ".toml") shipped.insert(entry.path().stem().string());
+TEST_CASE("regression: every scene has a reference entry and every entry a scene", "[regression]") {
+  const json ref = regression::reference();
+  const std::set<std::string> files = regression::scene_files();
   std::set<std::string> stored;
-  for (const auto& [name, _] : ref.at("scenes").items()) stored.insert(name);
-  CHECK(shipped == stored);
+  for (const auto& [scene, _] : ref.at("scenes").items()) stored.insert(scene);
+  INFO("run scripts/update_regression_reference.sh \"why\" after adding or removing a scene");
+  CHECK(missing_from(files, stored) == std::vector<std::string>{});
+  CHECK(missing_from(stored, files) == std::vector<std::string>{});
   CHECK(!ref.at("history").empty());
 }
 
-TEST_CASE("regression: shipped scenes reproduce their reference means and counts", "[regression]") {
-  const nlohmann::json ref = reference();
+TEST_CASE("regression: every scene reproduces its reference means and counts", "[regression]") {
+  const json ref = regression::reference();
   const double tolerance = ref.at("tolerance").at("mean_relative").get<double>();
-  for (const auto& [name, expected] : ref.at("scenes").items()) {
-    INFO("scene experiments/" << name << ".toml");
-    const EnsembleResult r = run_shipped(name, ref.at("run"));
-    for (int k = 0; k < kOutcomeCount; ++k) {
-      const char* outcome = to_string(static_cast<Outcome>(k));
-      INFO("outcome " << outcome);
-      CHECK(r.outcomes[k] == expected.at("outcomes").at(outcome).get<std::uint64_t>());
-    }
-    CHECK(r.reentrainments == expected.at("outcomes").at("reentrainment").get<std::uint64_t>());
-    CHECK(r.stats(Quantity::Length).moments.n == expected.at("n").get<std::uint64_t>());
-    for (const QuantityStats& s : r.quantities) {
-      INFO("quantity " << to_string(s.quantity));
-      CHECK(s.moments.mean == Approx(expected.at("means").at(to_string(s.quantity)).get<double>()).epsilon(tolerance));
+  for (const auto& [scene, expected] : ref.at("scenes").items()) {
+    DYNAMIC_SECTION("scene " << scene) {
+      REQUIRE(!expected.at("means").empty());
+      REQUIRE(!expected.at("counts").empty());
+      const Json summary = run_summary(scene, ref);
+      check_means(expected.at("means"), summary, tolerance);
+      check_counts(expected.at("counts"), summary);
     }
   }
 }
