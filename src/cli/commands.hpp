@@ -30,12 +30,12 @@ std::string integer_override(const std::string& option, const std::string& key, 
                              std::int64_t min);
 
 // --restitution, --friction (the coefficient) and --friction-law of collide and bed, named as the scene keys
-// bed.restitution, bed.friction, bed.friction_law (and grain_collisions.*); the old --e and --f are errors naming the new options.
+// bed.restitution, bed.friction, bed.friction_law (and grain_collisions.*); --e and --f are errors naming --restitution and --friction.
 struct ContactOptions {
   std::string friction, law = "paper", old_e, old_f;
 };
 void add_contact_options(CLI::App& cmd, ContactLaw& contact, ContactOptions& options);
-// Stores --friction and --friction-law into `contact`; throws InputError for the old names or a non-number.
+// Stores --friction and --friction-law into `contact`; throws InputError for --e, --f or a non-number.
 void apply_contact_options(const ContactOptions& options, ContactLaw& contact);
 
 // Every option of every command that takes a value rejects an empty one ("--e: the value is empty", exit 2),

@@ -31,7 +31,7 @@ void add_contact_options(CLI::App& cmd, ContactLaw& contact, ContactOptions& o) 
   cmd.add_option("--restitution", contact.restitution, "restitution coefficient e, in [0, 1]")->capture_default_str();
   cmd.add_option("--friction", o.friction, "friction coefficient f, >= 0 (default 0)");
   cmd.add_option("--friction-law", o.law, "friction law: paper (eqs 8, 11, 12) or coulomb")->capture_default_str();
-  cmd.add_option("--e", o.old_e)->group("");  // renamed: errors naming the new option
+  cmd.add_option("--e", o.old_e)->group("");  // hidden: errors naming --restitution and --friction
   cmd.add_option("--f", o.old_f)->group("");
 }
 

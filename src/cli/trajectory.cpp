@@ -22,7 +22,7 @@ namespace saltation::cli {
 
 namespace {
 // A trajectory is one path, not an ensemble mean: unless the scene or --set gives them, it is integrated at
-// rtol 1e-8 and atol 1e-3 rtol, not at the ensemble's looser defaults (docs/performance.md "Work-precision").
+// rtol 1e-8 and atol 1e-3 rtol, not at the ensemble's looser defaults (docs/performance.md "Default tolerance").
 void use_trajectory_tolerance(Scene& scene) {
   if (scene.given_keys.count("integrator.rtol") == 0) scene.integrator.rtol = 1e-8;
   if (scene.given_keys.count("integrator.atol") == 0) scene.integrator.atol = 1e-3 * scene.integrator.rtol;
@@ -50,7 +50,7 @@ void add_trajectory_command(CLI::App& app) {
   cmd->add_option("--grain", opt->grain,
                   "grain index, an integer >= 0: its random stream, so that the hops are grain I's of `run` (default 0)");
   cmd->add_option("--seed", opt->seed, "override ensemble.seed, an integer >= 0");
-  // The old option took m/s while the scene takes u*: it is an error naming the new one. Hidden.
+  // --takeoff (m/s, where the scene takes u*) is an error naming --takeoff-ustar. Hidden.
   cmd->add_option("--takeoff", opt->takeoff_m_s)->group("");
   cmd->add_option("--hops", opt->hops, "hops to follow, in [1, 1000000]")->check(CLI::Range(1, 1000000));
   cmd->add_option("--dense", opt->dense, "dense-output samples per solver step, in [0, 1000]")->check(CLI::Range(0, 1000));

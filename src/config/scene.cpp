@@ -117,7 +117,7 @@ class SceneReader {
     return n;
   }
 
-  // Rejects unknown keys and sections (naming the allowed ones, or the new name of a renamed key) and
+  // Rejects unknown keys and sections (naming the allowed ones, or the key that replaces a retired name) and
   // tables given as values, before any value is read.
   void check_structure(const toml::table& table, const std::string& path) const {
     const std::vector<std::string> entries = entries_of(path);

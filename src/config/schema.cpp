@@ -231,7 +231,7 @@ SceneKey restitution_model_key() {
   return k;
 }
 
-// Whether the scene's flow has turbulent fluctuations. Looked up by name: flow.turbulence (issue 7 point 4)
+// Whether the scene's flow has turbulent fluctuations. Looked up by name: flow.turbulence
 // is declared before the bed keys, so its value is stored when bed.entrainment's default is derived.
 bool turbulence_on(const Scene& s) {
   const SceneKey* key = find_key("flow.turbulence");

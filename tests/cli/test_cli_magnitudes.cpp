@@ -1,4 +1,4 @@
-// collide / bed / trajectory near the largest doubles, and bed at grazing incidence (issue 9 point 8).
+// collide / bed / trajectory near the largest doubles, and bed at grazing incidence.
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>

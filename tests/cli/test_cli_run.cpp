@@ -165,7 +165,7 @@ TEST_CASE("saltation trajectory: JSON hops, CSV with step and dense rows, bad ta
   CHECK(slurp(dir.path / "u.csv") == text);
 
   CHECK(dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2 -o v.csv").exit_code == 2);
-  // The old option took m/s while the scene takes u*: it is an error naming the new one.
+  // --takeoff (m/s, where the scene takes u*) is an error naming --takeoff-ustar.
   const Result old = dir.sh("$CLI trajectory $SCENE --takeoff 0.05,0.05 -o v.csv");
   CHECK(old.exit_code == 2);
   CHECK_THAT(old.err, Catch::Contains("--takeoff-ustar"));
@@ -344,10 +344,10 @@ TEST_CASE("a directory as the scene, or as an output file, exits 2 naming the pa
 TEST_CASE("an empty option value exits 2 naming the option, and writes nothing", "[cli]") {
   WorkDir dir("empty-values");
   const std::pair<std::string, std::string> cases[] = {
-      {"collide --v1 0.89,0.45 --v2 0,-1 --e \"\"", "--e"},  // the renamed option, hidden from the help
+      {"collide --v1 0.89,0.45 --v2 0,-1 --e \"\"", "--e"},  // --e, hidden from the help
       {"collide --v1 0.89,0.45 --v2 0,-1 --restitution \"\"", "--restitution"},
       {"bed --incidence 45 --friction \"\"", "--friction"},
-      {"run $SCENE" + kSmall + "-o \"\"", "-o"},  // was: a run into the default file
+      {"run $SCENE" + kSmall + "-o \"\"", "-o"},  // not a run into the default file
       {"run $SCENE" + kSmall + "--set \"\"", "--set"},
       {"trajectory $SCENE --hops 3 -o \"\"", "-o"},
       {"check \"\"", "scene"},
@@ -406,7 +406,7 @@ TEST_CASE("a full disk during the write exits 1 with one line, no crash at exit 
   for (const std::string& command : commands) {
     const Result r = dir.sh(limit + command);
     INFO(command << ": exit " << r.exit_code << ": " << r.err);
-    CHECK(r.exit_code == 1);  // an IoError; was a segfault (139) in HDF5's exit handler
+    CHECK(r.exit_code == 1);  // an IoError, not a segfault (139) in HDF5's exit handler
     CHECK_THAT(r.err, Catch::StartsWith("saltation: failed: "));
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK(dir.entries() == 0);  // neither the file nor its .tmp-PID

@@ -229,7 +229,7 @@ TEST_CASE("cli: bad arguments give one line naming the argument, exit 2, and no 
       {"bed --incidence 30 --mass-ratio nan", "--mass-ratio"},
       {"bed --incidence 30 --entrainment-limit -1", "--entrainment-limit"},
       {"bed --incidence 30 --step 0", "--step"},
-      // The old names are errors naming the new ones; --friction is now the coefficient, not the law.
+      // --e and --f are errors naming --restitution and --friction; --friction is the coefficient, not the law.
       {std::string("collide ") + kPaper + " --e 0.5", "--restitution"},
       {std::string("collide ") + kPaper + " --f 0.1", "--friction"},
       {std::string("collide ") + kPaper + " --friction paper", "--friction-law paper|coulomb"},

@@ -1,4 +1,4 @@
-// Physically meaningless magnitudes are refused at load (issue 9 point 8): each key's range is declared once
+// Physically meaningless magnitudes are refused at load: each key's range is declared once
 // in the schema, and u*, D/u*, Re* and the settling velocity that follow from several keys are checked too.
 #include <catch2/catch.hpp>
 
@@ -41,8 +41,8 @@ TEST_CASE("extreme magnitudes that failed inside Boost (exit 1) are refused nami
 
 TEST_CASE("u*, D/u*, Re* and the settling velocity must be finite and > 0, naming the keys they come from",
           "[scene][magnitudes]") {
-  // In range one by one, but u* = sqrt(stage tau*c R g D) underflows to 0: `check` passed it, and `run` then
-  // failed on histograms.duration.max, a key the user never set.
+  // In range one by one, but u* = sqrt(stage tau*c R g D) underflows to 0: unchecked, `check` would pass it and
+  // `run` fail on histograms.duration.max, a key the user never set.
   const std::string stage = "[flow]\ntransport_stage = 5e-324\n";
   const std::string e = error_of(stage);
   INFO(e);

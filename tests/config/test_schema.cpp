@@ -219,7 +219,7 @@ TEST_CASE("validator entrainment_needs_turbulence", "[schema][validator]") {
   check_validator("entrainment_needs_turbulence", minimal, {"bed.entrainment=turbulent"},
                   "bed.entrainment = \"turbulent\" needs turbulent fluctuations: set flow.turbulence");
   CHECK(parse_scene(minimal, {}).bed.entrainment == EntrainmentLaw::Fixed);  // no turbulence: the fixed rule
-  // flow.turbulence comes with issue 7 point 4: with it on, the turbulent law is the default.
+  // With flow.turbulence on, the turbulent law is the default.
   if (find_key("flow.turbulence"))
     CHECK(parse_scene(minimal, {"flow.turbulence=nezu-nakagawa"}).bed.entrainment == EntrainmentLaw::Turbulent);
 }

@@ -258,7 +258,7 @@ TEST_CASE("stokes restitution: the rebound uses e of the normal impact speed", "
 }
 
 TEST_CASE("rebound with n = -contact_normal(alpha) equals the collision at alpha + pi to round-off", "[bed]") {
-  // The rebound takes one sincos for the normal; the formula it replaced evaluated collide at alpha + pi.
+  // The rebound takes one sincos for the normal; the equivalent formula evaluates collide at alpha + pi.
   for (const FrictionLaw friction : {FrictionLaw::Paper, FrictionLaw::Coulomb}) {
     const BedLaw bed = law(0.75, 0.3, friction, 500.0);
     for (const double theta : {1e-6, 0.5, 2.0, 10.0, 30.0, 60.0, 89.9, 90.0, 120.0, 179.0}) {

@@ -82,7 +82,7 @@ constexpr double kMaxTakeoffUstar = 1e3;
 const std::vector<SceneKey>& scene_keys();
 const SceneKey* find_key(const std::string& path);
 
-// Old key names that are now errors naming the new key: {old, "new (unit)"}.
+// Retired key names, each an error naming the key that replaces it: {retired, "replacement (unit)"}.
 const std::vector<std::pair<std::string, std::string>>& renamed_keys();
 
 // A cross-key rule, checked after every key is read and every derived default filled in.
