@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every validation figure and table of docs/validation.md from scratch (issue 8, points 4-6):
+# Regenerates every validation figure and table of docs/validation.md from scratch:
 #   1. runs:        the validation scenes (experiments/validation/*.toml) at 1e4 grains x 50 hops, with
 #                   the per-hop samples the incidence-takeoff correlation and its uncertainty need;
 #   2. sensitivity: one `saltation sweep` per model parameter, for sand and gravel (15 mm);

@@ -1,4 +1,4 @@
-"""One figure style for every plot of the package (issue 8, point 7): mathtext labels with units, a
+"""One figure style for every plot of the package: mathtext labels with units, a
 palette whose model bars and observation bands stay distinguishable where they overlap, PNG at 200 dpi
 and PDF on request, and the scene's parameters in the caption line.
 """

@@ -1,4 +1,4 @@
-"""The validation tables and figures of docs/validation.md (issue 8, points 4-6), from what
+"""The validation tables and figures of docs/validation.md, from what
 experiments/validate.sh writes:
 
     OUT/runs/CASE.h5                      one run per validation scene (run --samples: every recorded hop)
@@ -96,7 +96,7 @@ def detectable_r(n_pairs: int) -> float:
     return math.tanh(1.96 / math.sqrt(n_pairs - 3))
 
 
-# ---------------------------------------------------------------- the comparison table (point 4)
+# ---------------------------------------------------------------- the comparison table
 @dataclass
 class CaseRun:
     name: str
@@ -231,7 +231,7 @@ def write_table(table: List[List[str]], root: str) -> List[str]:
     return [root + ".md", root + ".csv"]
 
 
-# ---------------------------------------------------------------- histograms with the observed ranges (point 4)
+# ---------------------------------------------------------------- histograms with the observed ranges
 def _bars(ax, q, label="model", colour=style.MODEL, alpha=0.75):
     ax.stairs(q.density(), q.edges, fill=True, color=colour, alpha=alpha, label=label)
     ax.axvline(q.mean, color=style.REFERENCE, lw=1.0,
@@ -296,7 +296,7 @@ def plt_subplots(rows: int, cols: int, size):
     return plt.subplots(rows, cols, figsize=size, squeeze=False)
 
 
-# ---------------------------------------------------------------- sweeps: sensitivity (point 5) and stage (point 6)
+# ---------------------------------------------------------------- sweeps: sensitivity and stage
 @dataclass
 class SweepPoint:
     value: object

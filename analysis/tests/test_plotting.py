@@ -1,4 +1,4 @@
-"""`saltation_analysis plot` and the figure style (issue 8, point 7) on files the engine writes during the test:
+"""`saltation_analysis plot` and the figure style on files the engine writes during the test:
 PNG at >= 200 dpi, PDF with --pdf, mathtext labels with units, the scene in the caption, mean +- stderr marked,
 no line across an angle wrap."""
 import os

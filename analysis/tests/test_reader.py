@@ -13,7 +13,7 @@ import pytest
 from saltation_analysis.__main__ import main
 from saltation_analysis.reader import SaltationFileError, read_ensemble, read_file, read_trajectory
 
-# The quantities `saltation run` records today (README `output`); the reader itself takes them from the file.
+# The quantities `saltation run` records (README `output`); the reader itself takes them from the file.
 ENGINE_QUANTITIES = {"length", "height", "duration", "takeoff_angle", "incidence_angle", "collision_angle",
                      "velocity", "height_centre"}
 
@@ -375,7 +375,7 @@ def _attribute_message(raw, name):
 
 
 def _rename(name):
-    """Damage the name of an attribute in its object header (a raw KeyError in the old reader)."""
+    """Damage the name of an attribute in its object header (which h5py reports as a raw KeyError)."""
     return lambda raw: (_attribute_message(raw, name) + 8, name[:-2] + b"#!")
 
 
@@ -386,8 +386,8 @@ def _bad_message_version(name):
 
 # damage -> the one-line message. Damaged HDF5 metadata can leave libhdf5 unstable for later files in the
 # same process (it crashed pytest), so each case runs the command line in its own process. A bad version
-# byte in the root's hops_per_grain attribute message makes libhdf5 1.10 itself segfault since the root
-# gained its provenance attributes: a libhdf5 limit (README "Analysis"), not a case the reader can catch.
+# byte in the root's hops_per_grain attribute message makes libhdf5 1.10 itself segfault with the root's
+# provenance attributes present: a libhdf5 limit (README "Analysis"), not a case the reader can catch.
 DAMAGED_METADATA = {
     "attribute name hops_per_grain": (_rename(b"hops_per_grain"), "has no attribute 'hops_per_grain'"),
     "attribute name program_version": (_rename(b"program_version"), "has no attribute 'program_version'"),
