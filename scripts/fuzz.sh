@@ -3,7 +3,8 @@
 # FUZZ_SECONDS (default 60): fuzz_scene seeded with the committed scenes (experiments/*.toml,
 # experiments/validation/*.toml, fuzz/corpus/scene), fuzz_cli with the command lines of fuzz/corpus/cli
 # (arguments separated by NUL bytes). A finding stops with its input in build-fuzz/crash-*; commit it as
-# a regression test (tests/config/test_fuzz_regressions.cpp, inputs in tests/config/fuzz/).
+# a regression test (tests/config/test_fuzz_inputs.cpp, inputs in tests/config/fuzz/). libFuzzer first replays
+# the whole corpus, so every committed input is checked even in a short run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}

@@ -1,25 +1,49 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds Release with MPI, runs every test (ctest, including the mpirun tests, and
-# the analysis pytest suite), then rebuilds with AddressSanitizer + UBSan (without MPI: the mpirun tests
-# run in the Release build) and runs the C++ tests again (warnings are errors in both), then runs each
-# libFuzzer target for FUZZ_SECONDS, default 60 (scripts/fuzz.sh: clang, ASan + UBSan, build-fuzz/).
+# Installs dependencies, builds Release with MPI, runs every test (ctest, including the mpirun tests, and the
+# analysis pytest suite), then rebuilds with AddressSanitizer + UBSan (without MPI: the mpirun tests run in the
+# Release build; lane widths 1 and 8 instrumented, 2 and 4 built plain) and runs the C++ tests again (warnings are
+# errors in both), then replays the libFuzzer corpora and fuzzes each target for FUZZ_SECONDS (default 15;
+# scripts/fuzz.sh: clang, ASan + UBSan, build-fuzz/). Prints the time of each stage at the end.
+#   bash scripts/test.sh          the test command of README and CI
+#   bash scripts/test.sh --full   every lane width instrumented, and FUZZ_SECONDS 300 per target
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
+full=OFF
+if [ "${1:-}" = "--full" ]; then
+  full=ON
+  export FUZZ_SECONDS=${FUZZ_SECONDS:-300}
+fi
+export FUZZ_SECONDS=${FUZZ_SECONDS:-15}
 jobs=$(nproc)
 # Ninja for new build directories (an existing one keeps its generator): unlike make, it compiles a target's
-# objects while the libraries it links are still building, so both cores stay busy beside the lanes units.
+# objects while the libraries it links are still building, so both cores stay busy.
 export CMAKE_GENERATOR=${CMAKE_GENERATOR:-Ninja}
+stages=()
+stage() {  # stage NAME COMMAND...: runs it and keeps its time for the table at the end
+  local name=$1 start=$SECONDS
+  shift
+  "$@"
+  stages+=("$(printf '%-26s %5d s' "$name" $((SECONDS - start)))")
+}
+release_tests() {
+  (cd build && ctest --output-on-failure -j"$jobs")
+}
+python_tests() {
+  PYTHONPATH=analysis SALTATION_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q analysis/tests
+}
+sanitize_tests() {
+  (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$jobs")
+}
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSALTATION_WERROR=ON -DSALTATION_MPI=ON
-cmake --build build -j"$jobs"
-(cd build && ctest --output-on-failure -j"$jobs")
-PYTHONPATH=analysis SALTATION_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q analysis/tests
-
-# Benchmarks off: no test runs them, and they were a tenth of the sanitizer build's CPU time.
-cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTATION_SANITIZE=ON -DSALTATION_WERROR=ON \
-      -DSALTATION_BUILD_BENCHMARKS=OFF
-cmake --build build-sanitize -j"$jobs"
-(cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$jobs")
-
-bash scripts/fuzz.sh
+stage "install" bash scripts/install_deps.sh
+stage "release build" bash -c "cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSALTATION_WERROR=ON -DSALTATION_MPI=ON \
+  && cmake --build build -j$jobs"
+stage "release ctest" release_tests
+stage "pytest" python_tests
+# Benchmarks off: no test runs them.
+stage "sanitizer build" bash -c "cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSALTATION_SANITIZE=ON \
+  -DSALTATION_SANITIZE_ALL_WIDTHS=$full -DSALTATION_WERROR=ON -DSALTATION_BUILD_BENCHMARKS=OFF \
+  && cmake --build build-sanitize -j$jobs"
+stage "sanitizer ctest" sanitize_tests
+stage "fuzz build and run" bash scripts/fuzz.sh
+printf '%s\n' "stage times:" "${stages[@]}"

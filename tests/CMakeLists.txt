@@ -50,9 +50,13 @@ add_test(NAME identity_matrix
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_identity.sh $<TARGET_FILE:saltation>
                  ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenes $<$<BOOL:${SALTATION_MPI}>:${MPIEXEC_EXECUTABLE}>)
 set_tests_properties(identity_matrix PROPERTIES LABELS "identity;cli;lanes" TIMEOUT 600)
-# The engine's AVX units define no weak symbol with AVX code outside their namespace (scripts/check_isa_symbols.py).
-add_test(NAME isa_symbols COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_isa_symbols.py ${CMAKE_BINARY_DIR})
-set_tests_properties(isa_symbols PROPERTIES LABELS "layering;isa")
+if(SALTATION_SANITIZE AND NOT SALTATION_SANITIZE_ALL_WIDTHS)
+  set_tests_properties(identity_matrix PROPERTIES ENVIRONMENT "IDENTITY_WIDTHS=1 8")  # the instrumented widths
+else()
+  # The engine's AVX units define no weak symbol with AVX code outside their namespace (scripts/check_isa_symbols.py).
+  add_test(NAME isa_symbols COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_isa_symbols.py ${CMAKE_BINARY_DIR})
+  set_tests_properties(isa_symbols PROPERTIES LABELS "layering;isa")
+endif()
 
 # MPI runs through mpirun (tests/cli/test_mpi.sh): byte-identical files for 1-3 ranks, a failing rank, signals.
 if(SALTATION_MPI)
