@@ -56,15 +56,6 @@ void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_
   record_value(x, histogram, moments, nonfinite, 1.0 / static_cast<double>(moments.n + 1));
 }
 
-void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite, double r) {
-  if (!std::isfinite(x)) {
-    ++nonfinite;
-    return;
-  }
-  histogram.fill(x);
-  moments.add(x, r);
-}
-
 void CoMoments::add(double x, double y) {
   ++n;
   const double dx = x - mean_x, dy = y - mean_y, r = 1.0 / static_cast<double>(n);

@@ -5,6 +5,7 @@
 // (per hop only for the first RunOptions::samples hops), and reduced in a fixed order: results are
 // bit-identical for any thread count.
 #include <array>
+#include <cmath>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -80,7 +81,14 @@ struct QuantityStats {
 // Adds a recorded value to its histogram and moments, or counts it in `nonfinite` when it is NaN or infinite.
 void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite);
 // The same with r = 1 / (moments.n + 1) given (Moments::add).
-void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite, double r);
+inline void record_value(double x, Histogram& histogram, Moments& moments, std::uint64_t& nonfinite, double r) {
+  if (!std::isfinite(x)) {
+    ++nonfinite;
+    return;
+  }
+  histogram.fill(x);
+  moments.add(x, r);
+}
 
 // Streaming co-moments of pairs (x, y) for Pearson's r; merge() is Chan's pairwise update, so merging
 // batches in a fixed order gives the same bits for any split of the work.

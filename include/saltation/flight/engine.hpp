@@ -150,8 +150,9 @@ class Flights {
     }
   }
 
-  // A stochastic collision of lane j at its clock's time: jump the velocity, restart the lane there.
-  void collide(int j, double last_step) {
+  // A stochastic collision of lane j at its clock's time: jump the velocity, restart the lane there (out of line:
+  // rare, and inlined into events() it slowed every step).
+  [[gnu::noinline]] void collide(int j, double last_step) {
     LaneState& l = lanes_[j];
     const double tc = l.clock.next();
     State xc;
@@ -161,6 +162,11 @@ class Flights {
     l.f.rhs_evaluations += st_.evaluations(j);
     restart(j, xc, tc, std::max(last_step, 1e-6));
     l.clock.advance(*l.job.engine);
+  }
+
+  // The first contact with the sphere row in [t0, te] (landing-position; out of line, as collide()).
+  [[gnu::noinline]] ImpactEvent contact(int j, double t0, double te) {
+    return lanes_[j].contact.locate_in(LaneView<St>{st_, j}, t0, te);
   }
 
   // The step failures: max_steps accepted steps, a step size underflow, 100 rejections in a row.
@@ -179,8 +185,7 @@ class Flights {
     const double t0 = view.previous_time(), t1 = view.current_time();
     const bool collides = l.clock.next() <= t1;
     const double t_stop = collides ? l.clock.next() : t1;
-    const ImpactEvent impact =
-        m_.bed_contact ? l.contact.locate_in(view, t0, t_stop) : ImpactEvent::locate_in(view, t0, t_stop);
+    const ImpactEvent impact = m_.bed_contact ? contact(j, t0, t_stop) : ImpactEvent::locate_in(view, t0, t_stop);
     l.t_end = impact.t;
     l.apex.observe(view, t0, l.t_end);
     l.recorder.observe(view, t0, t1, l.t_end);

@@ -76,6 +76,19 @@ template <class Wt, std::size_t Terms, class V, class K>
 }
 }  // namespace rk
 
+// Lane j of stage arrays k[stage][component], indexed as k[stage][component] (for rk::weighted in scalar code).
+template <class Stages>
+struct LaneOf {
+  const decltype(Stages::k)& k;
+  int j;
+  struct Row {
+    const typename decltype(Stages::k)::value_type& row;
+    int j;
+    double operator[](std::size_t i) const { return row[i][j]; }
+  };
+  Row operator[](std::size_t stage) const { return {k[stage], j}; }
+};
+
 // Hairer's 4th-order continuous extension of Dormand-Prince (Shampine 1986's coefficients, T::d), per lane:
 // r1 + th (r2 + (1 - th) (r3 + th (r4 + (1 - th) r5))).
 template <class T, std::size_t N, int W>
@@ -92,16 +105,14 @@ class HermiteDense {
   void build(int j, const Stages& s) {
     constexpr std::size_t S = T::stages;
     const double h = s.h[j];
-    std::array<std::array<double, 1>, S> kj;
     for (std::size_t i = 0; i < N; ++i) {
-      for (std::size_t st = 0; st < S; ++st) kj[st][0] = s.k[st][i][j];
       const double ydiff = s.xnew[i][j] - s.x[i][j];
-      const double bspl = h * kj[0][0] - ydiff;
+      const double bspl = h * s.k[0][i][j] - ydiff;
       r1_[i][j] = s.x[i][j];
       r2_[i][j] = ydiff;
       r3_[i][j] = bspl;
-      r4_[i][j] = ydiff - h * kj[S - 1][0] - bspl;
-      r5_[i][j] = h * rk::weighted<rk::DRow<T>>(kj, 0, std::make_index_sequence<S>{});
+      r4_[i][j] = ydiff - h * s.k[S - 1][i][j] - bspl;
+      r5_[i][j] = h * rk::weighted<rk::DRow<T>>(LaneOf<Stages>{s.k, j}, i, std::make_index_sequence<S>{});
     }
   }
   double value(int j, double th, std::size_t i) const {
