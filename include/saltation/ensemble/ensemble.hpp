@@ -188,8 +188,9 @@ struct RunOptions {
 // SALTATION_TEST_FAIL_RANK=r (tests only) makes rank r's first grain throw.
 EnsembleResult run_ensemble(const Scene& scene, const RunOptions& options = {});
 
-// How run_ensemble flies the scene's hops: "lanes: 8 (avx512)" (integrator.lanes, flight/lanes.hpp), or
-// "scalar (why)" when the lanes do not cover the scene. Throws InputError for a width this CPU lacks.
+// How run_ensemble flies the scene's hops: "lanes: 8 (avx512)" (integrator.lanes, flight/runner.hpp), with
+// ", composed terms" for a term set on the runtime-composed right-hand side. Throws InputError for a width this
+// CPU lacks.
 std::string flight_engine(const Scene& scene);
 
 // One grain traced for `saltation trajectory`: samples have t and x from the grain's first takeoff.

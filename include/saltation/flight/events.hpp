@@ -78,11 +78,11 @@ template <class Stepper>
   return st.dense(t, i);
 }
 
-// The roots of the events on one step's dense output, one code for every stepper. A stepper with dense_poly
-// (numerics/integrator.hpp, lane_stepper.hpp) gives a component as a polynomial in theta, the fraction of the step,
-// fetched once and solved by polynomial_root (Halley's method, ~2 evaluations of p and its derivatives, no
-// conversion of t per evaluation); a point is kept as t and theta, so the value there needs no division either.
-// Other steppers (bench/bench_integrator.cpp's odeint one, exact paths in tests) are solved by locate on dense(t).
+// The roots of the events on one step's dense output. A stepper with dense_poly (numerics/stepper.hpp) gives a
+// component as a polynomial in theta, the fraction of the step, fetched once and solved by polynomial_root
+// (Halley's method, ~2 evaluations of p and its derivatives, no conversion of t per evaluation); a point is kept as
+// t and theta, so the value there needs no division either. Other steppers (exact paths in tests) are solved by
+// locate on dense(t).
 template <class Stepper, class = void>
 struct DenseRoots {
   struct At {
@@ -289,18 +289,18 @@ class TrajectoryRecorder {
 };
 
 // (The per-step pieces above are forced inline: inside the loop the compiler shares their dense-output
-// evaluations, as it did when they were one function.)
+// evaluations.)
 
 // A hop's first step: a fraction of the takeoff's time scale |v0| / g'
 // (g' the submerged weight per unit inertia), scaled with the tolerance as a 5(4) pair's step (rtol^(1/5)).
-// It replaces a fixed 0.05 D/U that the controller first had to grow (docs/flight.md), but for the Basset history
-// (its sqrt(t) onset sets the first step) and Verner's 7(6) pair (another order), which keep that start.
+// A fixed 0.05 D/U for the Basset history (its sqrt(t) onset sets the first step) and Verner's pair (another
+// order).
 inline double takeoff_step(const FlightSetup& m, double vx, double vy) {
   if (m.selection.basset || m.scene.integrator.stepper == StepperKind::Verner) return 0.05;
   const double g = m.params.weight * m.params.inv_mass;
   // |v| without hypot's care: a speed whose square overflows or underflows fails the check below all the same.
   const double h = 0.08 * std::sqrt(vx * vx + vy * vy) / g * m.takeoff_rtol_scale;
-  return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the old start
+  return h > 1e-6 && h < 1e6 ? h : 0.05;  // a weightless grain or no speed: the fixed start
 }
 
 // The hop's results at t_end, in SI.

@@ -30,7 +30,7 @@ struct FlightSetup {
   bool stochastic;        // stochastic grain collisions (the collision clock runs)
   double mean_free_time;  // scaled
   bool bed_contact;       // impacts on the sphere row (landing-position), not at the contact plane
-  double takeoff_rtol_scale;  // (rtol / 1e-4)^(1/5): takeoff_step's scaling with the tolerance (flight/loop.hpp)
+  double takeoff_rtol_scale;  // (rtol / 1e-4)^(1/5): takeoff_step's scaling with the tolerance (flight/events.hpp)
 };
 FlightSetup make_flight_setup(const Scene& scene);
 

@@ -15,7 +15,7 @@ namespace saltation::flight {
 SALTATION_ISA_BEGIN
 
 // The lanes' fluid paths as lane vectors (at most 8 lanes, structure of arrays): lane j holds a copy of its
-// FluidPath's interval, reloaded by flight/lanes.hpp at each refill and sample, so that the lanes' fluctuation
+// FluidPath's interval, reloaded by flight/engine.hpp at each refill and sample, so that the lanes' fluctuation
 // seen is vector code.
 struct LaneFluidPaths {
   alignas(64) double w[8]{}, c[8]{}, t_from[8]{}, rate_w[8]{}, rate_c[8]{};  // from, t_from and rate()
@@ -34,8 +34,8 @@ struct LaneFluidPaths {
 struct TurbulentFlow {
   LogLawFlow mean;
   OpenChannelTurbulence turbulence;
-  FluidPath* path = nullptr;  // the hop's fluid seen: set per hop, advanced by FluidClock at its sample times
-  const LaneFluidPaths* lanes = nullptr;  // the same for Lane<W> evaluations (set by flight/lanes.hpp)
+  FluidPath* path = nullptr;  // one lane's fluid seen, for its scalar evaluations (a restart)
+  const LaneFluidPaths* lanes = nullptr;  // the same for Lane<W> evaluations (set by flight/engine.hpp)
 
   template <class T>  // forced inline: GCC 12 called these from the lanes' right-hand side
   [[gnu::always_inline]] T velocity(const T& y) const { return mean.velocity(y); }  // the mean part

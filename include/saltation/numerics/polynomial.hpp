@@ -1,7 +1,6 @@
 #pragma once
 // A step's dense output component as a polynomial in theta = (t - t_old) / h, the fraction of the step
-// (numerics/integrator.hpp, numerics/lane_stepper.hpp: dense_poly), and the root finder that the flight's
-// events run on it (flight/loop.hpp).
+// (numerics/stepper.hpp: dense_poly), and the root finder that the flight's events run on it (flight/events.hpp).
 #include "saltation/numerics/isa.hpp"
 #include <algorithm>
 #include <array>
@@ -58,7 +57,7 @@ inline Polynomial<4> hermite_dense(double r1, double r2, double r3, double r4, d
 // stretched to tol, which closes the bracket around a converged estimate. It ends after a step whose error
 // estimate |step|^3 (d2^2 / (4 d1^2) + |d3 / (6 d1)|) (dk the k-th derivative) is below tol / 8 near a simple
 // root (|p d2| <= d1^2), or when the bracket is at most 2 tol wide, with tol = 5e-13 of [a, b] (at least 2 ulps of
-// 1, the scale of theta; rel_tol instead of 5e-13 when given): flight/loop.hpp says why that is enough. A simple
+// 1, the scale of theta; rel_tol instead of 5e-13 when given): flight/events.hpp says why that is enough. A simple
 // root takes 2 or 3 evaluations. P is a Polynomial, or anything with its eval().
 template <class P>
 double polynomial_root(const P& p, double a, double b, double pa, double pb, double rel_tol = 5e-13) {

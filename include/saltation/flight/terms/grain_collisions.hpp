@@ -4,7 +4,7 @@
 namespace saltation::flight {
 SALTATION_ISA_BEGIN
 
-// The rule for the "grain collisions" line (both modes; the stochastic one is an event, loop.hpp).
+// The rule for the "grain collisions" line (both modes; the stochastic one is an event, events.hpp).
 struct GrainCollisions {
   static constexpr const char* name = "grain collisions";
   static void select(const Scene& scene, ForceSelection& selection);
