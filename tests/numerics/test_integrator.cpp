@@ -1,12 +1,15 @@
-// The Runge-Kutta pairs of numerics/integrator.hpp: order conditions of each tableau (rooted trees), observed
-// convergence order of the solution and of the dense output on closed-form ODEs, and the lazy extra stages.
+// The Runge-Kutta pairs of numerics/stepper.hpp: order conditions of each tableau (rooted trees), observed
+// convergence order of the solution and of the dense output on closed-form ODEs (one lane, width 1), and the
+// cost of Verner's extra dense stages.
 #include <catch2/catch.hpp>
 
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
-#include "saltation/numerics/integrator.hpp"
+#include "saltation/numerics/stepper.hpp"
+#include "single_lane.hpp"
 
 using namespace saltation;
 
@@ -129,14 +132,25 @@ struct ClosedForm {
   static std::array<double, 2> exact(double t) { return {std::tan(t), std::exp(std::sin(t))}; }
 };
 
-// Fixed steps: tolerances so loose that every step passes, the step held at h.
-template <class Stepper>
-Stepper fixed_steps(ClosedForm& sys, double h, int steps) {
-  Stepper st(1e30, 1e30);
-  st.initialize(sys, ClosedForm::exact(0.0), 0.0, h);
+// Sys, counting its evaluations.
+template <class Sys>
+struct Counted : Sys {
+  mutable std::uint64_t calls = 0;
+  template <class X, class T>
+  void operator()(const X& x, X& d, T t) const {
+    ++calls;
+    Sys::operator()(x, d, t);
+  }
+};
+
+// Fixed steps from Sys's exact start: tolerances so loose that every step passes, the step held at h.
+template <class Stepper, class Sys>
+testing::SingleLane<Stepper> fixed_steps(const Sys& sys, double h, int steps) {
+  testing::SingleLane<Stepper> st(1e30, 1e30);
+  st.initialize(sys, Sys::exact(0.0), 0.0, h);
   for (int n = 0; n < steps; ++n) {
     st.limit_next_step(h);
-    REQUIRE(st.step(sys) == StepStatus::Accepted);
+    REQUIRE(st.step(sys));
   }
   return st;
 }
@@ -166,14 +180,8 @@ struct Kepler {
 template <class Stepper>
 double observed_order(int n) {
   const auto error = [](int steps) {
-    Kepler sys;
-    const double T = 2.0 * std::acos(-1.0), h = T / steps;
-    Stepper st(1e30, 1e30);  // every step passes; held at h
-    st.initialize(sys, Kepler::exact(0.0), 0.0, h);
-    for (int n = 0; n < steps; ++n) {
-      st.limit_next_step(h);
-      REQUIRE(st.step(sys) == StepStatus::Accepted);
-    }
+    const double T = 2.0 * std::acos(-1.0);
+    const auto st = fixed_steps<Stepper>(Kepler{}, T / steps, steps);
     double worst = 0.0;
     for (std::size_t i = 0; i < 4; ++i) worst = std::max(worst, std::abs(st.state()[i] - Kepler::exact(T)[i]));
     return worst;
@@ -187,8 +195,7 @@ double observed_order(int n) {
 template <class Stepper>
 double observed_dense_order(double h) {
   const auto error_at = [](double step) {
-    ClosedForm sys;
-    const Stepper st = fixed_steps<Stepper>(sys, step, 1);
+    const auto st = fixed_steps<Stepper>(ClosedForm{}, step, 1);
     const double t = 0.4 * step;
     return std::max(std::abs(st.dense(t, 0) - std::tan(t)), std::abs(st.dense(t, 1) - std::exp(std::sin(t))));
   };
@@ -216,36 +223,49 @@ TEST_CASE("Runge-Kutta tableaus satisfy their order conditions", "[numerics][int
 }
 
 TEST_CASE("Runge-Kutta steppers converge at their nominal order", "[numerics][integrator]") {
-  CHECK(observed_order<DormandPrince<4>>(400) == Approx(5.0).margin(0.3));
-  CHECK(observed_order<Tsitouras<4>>(400) == Approx(5.0).margin(0.3));
+  CHECK(observed_order<DormandPrince<4, 1>>(400) == Approx(5.0).margin(0.3));
+  CHECK(observed_order<Tsitouras<4, 1>>(400) == Approx(5.0).margin(0.3));
   // Verner's pair misses the 7th-order conditions by only ~1e-6 (the 8th by ~4e-4, test above): its h^6 term
   // is below double round-off at every step size, and the observed order in double precision is 7.
-  CHECK(observed_order<Verner<4>>(100) == Approx(7.0).margin(0.3));
+  CHECK(observed_order<Verner<4, 1>>(100) == Approx(7.0).margin(0.3));
 }
 
 TEST_CASE("dense outputs have their nominal order", "[numerics][integrator]") {
-  CHECK(observed_dense_order<DormandPrince<2>>(0.1) == Approx(4.0).margin(0.3));
-  CHECK(observed_dense_order<Tsitouras<2>>(0.1) == Approx(4.0).margin(0.3));
+  CHECK(observed_dense_order<DormandPrince<2, 1>>(0.1) == Approx(4.0).margin(0.3));
+  CHECK(observed_dense_order<Tsitouras<2, 1>>(0.1) == Approx(4.0).margin(0.3));
   // Verner's interpolant: its order conditions hold exactly (tableau test); numerically the higher-order terms
   // dominate down to round-off, as for its solution, so only "at least 6th order" is observable here.
-  CHECK(observed_dense_order<Verner<2>>(0.4) > 5.7);
+  CHECK(observed_dense_order<Verner<2, 1>>(0.4) > 5.7);
 }
 
-TEST_CASE("Verner's extra dense stages run once per step, only inside it", "[numerics][integrator]") {
-  ClosedForm sys;
-  Verner<2> st(1e-8, 1e-11);
-  st.initialize(sys, ClosedForm::exact(0.0), 0.0, 0.01);
-  REQUIRE(st.step(sys) == StepStatus::Accepted);
-  const std::uint64_t after_step = st.evaluations();
-  CHECK(st.dense(st.current_time(), 0) == st.state()[0]);
-  CHECK(st.dense(st.previous_time(), 1) == 1.0);
-  CHECK(st.evaluations() == after_step);
-  const double tm = 0.5 * (st.previous_time() + st.current_time());
-  CHECK(st.dense(tm, 0) == Approx(std::tan(tm)).epsilon(1e-10));
-  CHECK(st.dense(tm, 1) == Approx(std::exp(std::sin(tm))).epsilon(1e-10));
-  CHECK(st.evaluations() == after_step + 3);
-  REQUIRE(st.step(sys) == StepStatus::Accepted);  // the next step reuses f(x) (FSAL), then adds 8 stages
-  CHECK(st.evaluations() == after_step + 3 + 8);
+TEST_CASE("Verner's extra dense stages run with every attempt, its dense output evaluates nothing",
+          "[numerics][integrator]") {
+  // An attempt reuses f(x) (FSAL), then evaluates 8 stages and the interpolant's 3.
+  constexpr std::uint64_t per_attempt = tableau::Verner65::stages - 1 + tableau::Verner65::extra_stages;
+  Counted<ClosedForm> sys;
+  testing::SingleLane<Verner<2, 1>> st(1e-8, 1e-11);
+  SECTION("a step and its dense output") {
+    st.initialize(sys, ClosedForm::exact(0.0), 0.0, 0.01);
+    REQUIRE(st.step(sys));
+    const std::uint64_t after_step = sys.calls;
+    CHECK(st.evaluations() == after_step);
+    CHECK((after_step - 1) % per_attempt == 0);
+    CHECK(st.dense(st.previous_time(), 1) == 1.0);
+    const double tm = 0.5 * (st.previous_time() + st.current_time());
+    CHECK(st.dense(tm, 0) == Approx(std::tan(tm)).epsilon(1e-10));
+    CHECK(st.dense(tm, 1) == Approx(std::exp(std::sin(tm))).epsilon(1e-10));
+    CHECK(sys.calls == after_step);
+    REQUIRE(st.step(sys));
+    CHECK(st.evaluations() == sys.calls);
+    CHECK((sys.calls - after_step) % per_attempt == 0);
+  }
+  SECTION("rejected attempts") {
+    st.initialize(sys, ClosedForm::exact(0.0), 0.0, 0.5);  // far too long a first step
+    REQUIRE(st.step(sys));
+    CHECK(st.evaluations() == sys.calls);
+    CHECK((sys.calls - 1) % per_attempt == 0);
+    CHECK(sys.calls > 1 + per_attempt);
+  }
 }
 
 TEST_CASE("adaptive steppers meet the tolerance on the closed form", "[numerics][integrator]") {
@@ -254,32 +274,14 @@ TEST_CASE("adaptive steppers meet the tolerance on the closed form", "[numerics]
     st.initialize(sys, ClosedForm::exact(0.0), 0.0, 1e-3);
     while (st.current_time() < 1.0) {
       st.limit_next_step(1.0 - st.current_time());
-      REQUIRE(st.step(sys) == StepStatus::Accepted);
+      REQUIRE(st.step(sys));
     }
     return max_error(st.state(), st.current_time());
   };
   for (double rtol : {1e-6, 1e-9}) {
     INFO("rtol " << rtol);
-    CHECK(run(DormandPrince<2>(rtol, rtol)) < 100 * rtol);
-    CHECK(run(Tsitouras<2>(rtol, rtol)) < 100 * rtol);
-    CHECK(run(Verner<2>(rtol, rtol)) < 100 * rtol);
+    CHECK(run(testing::SingleLane<DormandPrince<2, 1>>(rtol, rtol)) < 100 * rtol);
+    CHECK(run(testing::SingleLane<Tsitouras<2, 1>>(rtol, rtol)) < 100 * rtol);
+    CHECK(run(testing::SingleLane<Verner<2, 1>>(rtol, rtol)) < 100 * rtol);
   }
-}
-
-TEST_CASE("dense_poly is the dense output as a polynomial in the fraction of the step", "[numerics][integrator]") {
-  const auto check = [](auto st) {
-    ClosedForm sys;
-    st.initialize(sys, ClosedForm::exact(0.0), 0.0, 0.05);
-    for (int steps = 0; steps < 3; ++steps) REQUIRE(st.step(sys) == StepStatus::Accepted);
-    const double t0 = st.previous_time(), t1 = st.current_time();
-    for (std::size_t i = 0; i < 2; ++i)
-      for (const double th : {0.0, 0.2, 0.5, 0.9}) {  // at 1 Verner's dense() is the state, not its polynomial
-        const double x = st.dense(t0 + th * (t1 - t0), i);
-        CHECK(st.dense_poly(i)(th) == Approx(x).epsilon(1e-14));
-      }
-    CHECK(st.dense_poly(1)(0.0) == st.previous_state()[1]);
-  };
-  check(DormandPrince<2>(1e-6, 1e-9));
-  check(Tsitouras<2>(1e-6, 1e-9));
-  check(Verner<2>(1e-6, 1e-9));
 }
