@@ -10,7 +10,7 @@
 
 #include "saltation/config/scene.hpp"
 #include "saltation/core/constants.hpp"
-#include "saltation/flight/loop.hpp"
+#include "saltation/flight/events.hpp"
 #include "saltation/flight/model.hpp"
 #include "saltation/physics/landing.hpp"
 #include "../test_support.hpp"

@@ -1,7 +1,7 @@
-// The events' root finders (flight/loop.hpp `locate`, numerics/polynomial.hpp `polynomial_root`) against closed
+// The events' root finders (flight/events.hpp `locate`, numerics/polynomial.hpp `polynomial_root`) against closed
 // forms, at the ends of their bracket, at multiple roots and without a root; and the impact time and apex height
-// of flights (scalar and lane steppers, exact paths with and without dense_poly) against Boost's toms748 on the
-// same dense output.
+// of flights (the stepper's lanes at widths 1 and 4, exact paths with and without dense_poly) against Boost's
+// toms748 on the same dense output.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -10,11 +10,10 @@
 #include <limits>
 #include <boost/math/tools/roots.hpp>
 
-#include "saltation/flight/loop.hpp"
-#include "saltation/numerics/integrator.hpp"
-#include "saltation/numerics/lane_stepper.hpp"
-#include "saltation/flight/lanes.hpp"
+#include "saltation/flight/engine.hpp"
+#include "saltation/flight/events.hpp"
 #include "saltation/numerics/polynomial.hpp"
+#include "saltation/numerics/stepper.hpp"
 
 using namespace saltation;
 
@@ -173,53 +172,42 @@ TEMPLATE_TEST_CASE("events: the parabola's impact and apex, and no event where t
   }
 }
 
-TEST_CASE("events: a flight's impact time and apex height agree with toms748 on its dense output", "[flight][events]") {
-  DormandPrince<4> st(1e-4, 1e-7, 4);
-  const LinearDrag sys;
-  st.initialize(sys, {0.0, 0.5, 1.5, 2.0}, 0.0, 0.05);
-  flight::ApexObserver apex{0.5};
-  double apex_reference = 0.5;
-  for (int steps = 0; steps < 100; ++steps) {
-    REQUIRE(st.step(sys) == StepStatus::Accepted);
-    const double t0 = st.previous_time(), t1 = st.current_time();
-    const auto vertical = [&](double t) { return st.dense(t, 3); };
-    if (vertical(t0) > 0.0 && vertical(t1) <= 0.0)
-      apex_reference = st.dense(toms748(vertical, t0, t1), 1);
-    apex.observe(st, t0, t1);
-    const flight::ImpactEvent impact = flight::ImpactEvent::locate_in(st, t0, t1);
-    if (!impact.landed) continue;
-    const double reference = toms748([&](double t) { return st.dense(t, 1) - 0.5; }, t0, t1);
-    CHECK(std::abs(impact.t - reference) <= kTol * (t1 - t0));
-    CHECK(std::abs(apex.y_max - apex_reference) <= 1e-14);
-    CHECK(apex_reference > 1.0);
-    CHECK(steps > 3);
-    return;
-  }
-  FAIL("no landing");
-}
-
-TEST_CASE("events: lane flights' impacts agree with toms748 on each lane's dense output", "[flight][events][lanes]") {
-  constexpr int W = 4;
-  LaneDormandPrince<4, W> lanes(1e-4, 1e-7);
+TEMPLATE_TEST_CASE("events: each lane's impact time and apex height agree with toms748 on its dense output",
+                   "[flight][events][lanes]", (DormandPrince<4, 1>), (DormandPrince<4, 4>)) {
+  constexpr int W = TestType::width;
+  TestType lanes(1e-4, 1e-7);
   const LinearDrag sys;
   for (int j = 0; j < W; ++j) {
-    const std::array<double, 4> x{0.0, 0.5, 1.0 + j, 0.5 + 0.7 * j};
+    const std::array<double, 4> x{0.0, 0.5, 1.5 + j, 2.0 + 0.5 * j};
     std::array<double, 4> dx;
     sys(x, dx, 0.0);
     lanes.start_lane(j, x, dx, 0.0, 0.05);
   }
-  int landed = 0;
+  std::array<flight::ApexObserver, W> apex;
+  std::array<double, W> apex_reference;
+  std::array<int, W> steps{};
   std::array<bool, W> done{};
+  apex.fill(flight::ApexObserver{0.5});
+  apex_reference.fill(0.5);
+  int landed = 0;
   for (int attempts = 0; attempts < 1000 && landed < W; ++attempts) {
     const LaneMask<W> accepted = lanes.try_step(sys);
     for (int j = 0; j < W; ++j) {
       if (done[j] || !accepted[j]) continue;
-      const flight::LaneView<LaneDormandPrince<4, W>> view{lanes, j};
+      const flight::LaneView<TestType> view{lanes, j};
       const double t0 = view.previous_time(), t1 = view.current_time();
+      const auto vertical = [&](double t) { return view.dense(t, 3); };
+      if (vertical(t0) > 0.0 && vertical(t1) <= 0.0) apex_reference[j] = view.dense(toms748(vertical, t0, t1), 1);
+      apex[j].observe(view, t0, t1);
+      ++steps[j];
       const flight::ImpactEvent impact = flight::ImpactEvent::locate_in(view, t0, t1);
       if (!impact.landed) continue;
       const double reference = toms748([&](double t) { return view.dense(t, 1) - 0.5; }, t0, t1);
+      INFO("lane " << j);
       CHECK(std::abs(impact.t - reference) <= kTol * (t1 - t0));
+      CHECK(std::abs(apex[j].y_max - apex_reference[j]) <= 1e-14);
+      CHECK(apex_reference[j] > 1.0);
+      CHECK(steps[j] > 4);
       done[j] = true;
       ++landed;
     }

@@ -14,10 +14,11 @@
 #include "saltation/physics/drag.hpp"
 #include "saltation/physics/bed.hpp"
 #include "saltation/physics/flow.hpp"
-#include "saltation/flight/compose.hpp"
 #include "saltation/flight/forces.hpp"
 #include "saltation/flight/model.hpp"
+#include "saltation/flight/runner.hpp"
 #include "../test_support.hpp"
+#include "flight_support.hpp"
 
 using namespace saltation;
 
@@ -261,17 +262,17 @@ TEST_CASE("Basset force: the finite-Re kernel's relaxation matches a direct quad
   flight::Params& p = m.params;
   p.kernel = fit_history_kernel(tc / m.T);
   p.inv_mass = 1.0 / (a + p.basset * p.kernel.fast);
-  const auto runner = flight::make_runner<DormandPrince>(m);
   Engine engine = make_stream(1, 0);
   const double w0 = -s.flow.velocity;
   double worst = 0.0;
-  runner->fly(m, Vec2(0.0, 1e-3), engine, [&](const TrajectorySample& sample) {
+  const TrajectoryObserver observer = [&](const TrajectorySample& sample) {
     if (sample.t < 25 * dt || sample.t > t_end) return;
     const double w = (sample.velocity.x() - s.flow.velocity) / w0, x = sample.t / dt;
     const std::size_t i = std::min(static_cast<std::size_t>(x), n - 1);
     const double reference = mei_adrian[i] + (x - i) * (mei_adrian[i + 1] - mei_adrian[i]);
     worst = std::max(worst, std::abs(w - reference));
-  }, 4, nullptr);
+  };
+  testing::fly(*flight::make_lane_runner(m, 1), m, {Vec2(0.0, 1e-3), &engine, nullptr, {}, &observer, 4});
   INFO("quadrature vs closed form (creeping) " << quadrature_error << ", model vs quadrature (Mei-Adrian) " << worst
                                                << ", the kernels differ by up to " << kernel_effect);
   CHECK(kernel_effect > 0.05);
@@ -291,13 +292,13 @@ TEST_CASE("Basset force: the step count does not grow with the fastest mode's ra
     const double cm = s.forces.added_mass_coefficient, sr = s.sediment.density / s.fluid.density;
     p.kernel = fit_history_kernel(history_crossover_time(grain_in_fluid(s), s.forces.basset_kernel) / m.T, fastest);
     p.inv_mass = 1.0 / (sr + cm + p.basset * p.kernel.fast);
-    const auto runner = flight::make_runner<DormandPrince>(m);
+    const auto runner = flight::make_lane_runner(m, 1);
     Engine engine = make_stream(1, 0);
     double steps = 0.0;
     length = 0.0;
     for (const double ux : {1.0, 2.0, 4.0})
       for (const double uy : {0.5, 1.0, 2.0, 3.0}) {
-        const Flight f = runner->fly(m, Vec2(ux, uy) * s.flow.shear_velocity, engine, {}, 0, nullptr);
+        const Flight f = testing::fly(*runner, m, {Vec2(ux, uy) * s.flow.shear_velocity, &engine});
         REQUIRE(f.status == FlightStatus::Landed);
         steps += static_cast<double>(f.steps);
         length += f.length;
@@ -572,9 +573,10 @@ namespace {
 struct ConstantCdDrag : flight::DragTerm<DragLaw::None> {
   static constexpr double cd = 0.5;
   explicit ConstantCdDrag(const flight::Params&) {}
-  template <class P>
-  void add(const P& p, double& ax, double& ay) const {
-    const double c = 0.75 * cd * std::sqrt(p.urx * p.urx + p.ury * p.ury);
+  template <class P, class V>
+  void add(const P& p, V& ax, V& ay) const {
+    using std::sqrt;
+    const V c = 0.75 * cd * sqrt(p.urx * p.urx + p.ury * p.ury);
     ax += c * p.urx;
     ay += c * p.ury;
   }
@@ -588,13 +590,12 @@ TEST_CASE("sub-models: a new drag law composes with the flight loop: quadratic-d
   s.forces.added_mass_coefficient = 0.5;
   const flight::FlightSetup setup = flight::make_flight_setup(s);
   using Sys = flight::System<UniformFlow, flight::SubmergedWeight, ConstantCdDrag, flight::FluidAcceleration>;
-  const Sys sys(setup, UniformFlow{0.0});
+  const Sys sys = testing::make_system<Sys>(UniformFlow{0.0}, setup.params);
   Engine engine = make_stream(1, 0);
   int samples = 0;
   const TrajectoryObserver count = [&](const TrajectorySample&) { ++samples; };
   const double v0 = 1.0;
-  const Flight f = flight::integrate_flight<DormandPrince<Sys::N>>(setup, sys, Vec2(0.0, v0), engine,
-                                                                    flight::TrajectoryRecorder(setup, count, 0));
+  const Flight f = testing::fly(setup, sys, {Vec2(0.0, v0), &engine, nullptr, {}, &count, 0});
   REQUIRE(f.status == FlightStatus::Landed);
   const double sg = s.sediment.density / s.fluid.density, D = s.sediment.diameter;
   const double g_eff = (sg - 1.0) * s.fluid.gravity / (sg + 0.5), k = 0.75 * ConstantCdDrag::cd / (D * (sg + 0.5));

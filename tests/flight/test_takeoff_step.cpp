@@ -1,11 +1,11 @@
-// The first step of a hop (flight/loop.hpp, takeoff_step): taken as proposed on nearly every takeoff, not a
+// The first step of a hop (flight/events.hpp, takeoff_step): taken as proposed on nearly every takeoff, not a
 // ramp the controller must first grow, and scaled with the tolerance as a 5(4) pair's step.
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <vector>
 
-#include "saltation/flight/loop.hpp"
+#include "saltation/flight/events.hpp"
 #include "saltation/flight/model.hpp"
 #include "saltation/flight/setup.hpp"
 #include "saltation/numerics/random.hpp"

@@ -9,6 +9,7 @@
 #include "saltation/flight/compose.hpp"
 #include "saltation/flight/model.hpp"
 #include "../test_support.hpp"
+#include "flight_support.hpp"
 
 using namespace saltation;
 using namespace saltation::flight;
@@ -66,8 +67,8 @@ TEST_CASE("Auton form: the steady mean log-law flow contributes no fluid-acceler
   FluidPath quiet;  // zero fluctuation, zero rate: the turbulent system is the mean one, its added-mass term 0
   quiet.t_to = 1.0;
   TurbulentFlow flow{make_log_law(turbulent, mt.U), make_turbulence(turbulent, mt.U), &quiet};
-  const Mean mean(m, make_log_law(mean_scene, m.U));
-  const Turb turb(mt, flow);
+  const Mean mean = testing::make_system<Mean>(make_log_law(mean_scene, m.U), m.params);
+  const Turb turb = testing::make_system<Turb>(flow, mt.params);
   for (const auto& x : {Mean::State{0.0, 0.7, 3.0, 0.4}, Mean::State{2.0, 4.0, 9.0, -1.0}})
     same_rhs(mean, turb, x, 0.3);
 }
@@ -96,8 +97,8 @@ TEST_CASE("turbulent flight: the fluid acceleration is the rate of the fluctuati
   using With = System<TurbulentFlow, SubmergedWeight, StandardDrag, FluidAcceleration>;
   const typename With::State x{0.0, y0, 3.0, v};
   typename With::State a{}, b{};
-  Without(m, flow)(x, a, t0);
-  With(m, flow)(x, b, t0);
+  testing::make_system<Without>(flow, m.params)(x, a, t0);
+  testing::make_system<With>(flow, m.params)(x, b, t0);
   CHECK((b[2] - a[2]) / m.params.inv_mass == Approx(1.5 * f.du).epsilon(1e-10));
   CHECK((b[3] - a[3]) / m.params.inv_mass == Approx(1.5 * f.dv).epsilon(1e-10));
 }

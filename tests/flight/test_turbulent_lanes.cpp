@@ -7,10 +7,12 @@
 #include <cstring>
 #include <cmath>
 
-#include "saltation/flight/lanes.hpp"
+#include "saltation/flight/fluid_sample.hpp"
 #include "saltation/flight/setup.hpp"
+#include "saltation/flight/system.hpp"
 #include "saltation/flight/turbulent_flow.hpp"
 #include "../test_support.hpp"
+#include "flight_support.hpp"
 
 using namespace saltation;
 using namespace saltation::flight;
@@ -144,8 +146,8 @@ TEST_CASE("lanes at a fluid sample: the patched first stage is a full evaluation
     path.from = {0.75 - 0.25 * j, 0.5};
     path.to = {-0.5, 0.25 * j - 1.0};
     const TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &path};
-    const Turb sys(mt, flow);
-    const Dry dry(mt, flow);
+    const Turb sys = testing::make_system<Turb>(flow, mt.params);
+    const Dry dry = testing::make_system<Dry>(flow, mt.params);
     const Turb::State x{3.0, fx.y[j], 4.0 - 0.5 * j, fx.v[j]};
     const double t = path.t_to;
     Turb::State before{}, full{}, patched{}, dry_before{}, dry_after{};
@@ -175,8 +177,7 @@ TEST_CASE("lanes at a fluid sample with Basset: the patched first stage is a ful
           "[flight][turbulence][lanes][basset]") {
   Fixture fx;
   fx.scene.forces.basset = BassetMode::On;
-  using Turb = System<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration, BassetHistory>;
-  using Lanes = LaneSystem<Turb, 1>::type;
+  using Sys = System<TurbulentFlow, SubmergedWeight, StandardDrag, WibergSmithLift, FluidAcceleration, BassetLanes<1>>;
   const FlightSetup mt = make_flight_setup(fx.scene);
   REQUIRE(mt.params.basset != 0.0);
   REQUIRE(mt.params.kernel.fast != 0.0);
@@ -189,8 +190,7 @@ TEST_CASE("lanes at a fluid sample with Basset: the patched first stage is a ful
     LaneFluidPaths lane_paths;
     lane_paths.load(0, path);
     TurbulentFlow flow{make_log_law(fx.scene, fx.m.U), fx.turbulence, &path, &lane_paths};
-    Lanes sys{Turb(mt, flow)};
-    sys.flow.lanes = &lane_paths;
+    Sys sys = testing::make_system<Sys>(flow, mt.params);
     const double t = path.t_to;
     // A history with modes and rates of its own whose step starts at the sample (tau = 0 there).
     auto& basset = std::get<BassetLanes<1>>(sys.terms);
@@ -201,21 +201,21 @@ TEST_CASE("lanes at a fluid sample with Basset: the patched first stage is a ful
     }
     basset.asx = 1.5, basset.asy = -0.7, basset.adx = 3.0, basset.ady = 2.0, basset.ur0x = 0.4, basset.ur0y = -0.1;
     basset.quadratic.m[0] = -1;
-    const Turb::State x{3.0, fx.y[j], 4.0 - 0.5 * j, fx.v[j]};
+    const Sys::State x{3.0, fx.y[j], 4.0 - 0.5 * j, fx.v[j]};
     auto evaluate = [&] {
-      Lanes::State out{};
+      Sys::State out{};
       std::array<Lane<1>, 4> xl, dl;
       for (int i = 0; i < 4; ++i) xl[i] = x[i];
       sys(xl, dl, Lane<1>(t));
       for (int i = 0; i < 4; ++i) out[i] = dl[i][0];
       return out;
     };
-    const Lanes::State before = evaluate();
+    const Sys::State before = evaluate();
     const FluidSample rate_before = path.rate();
     const OpenChannelTurbulence::Local l = path.next(fx.turbulence, x[1], engine);
     lane_paths.load(0, path);
-    const Lanes::State full = evaluate();
-    Lanes::State patched = before;
+    const Sys::State full = evaluate();
+    Sys::State patched = before;
     after_fluid_sample(sys, x, t, l, rate_before, path.rate(), patched);
     CHECK(full[2] != before[2]);  // the sample changes the acceleration, and the history's part is material:
     const FluidSample rate_after = path.rate();
