@@ -72,8 +72,8 @@ TEST_CASE("same seed gives bit-identical counts and moments for 1, 2 and 3 threa
 }
 
 TEST_CASE("the parallel ensemble equals a serial loop over the grains' own streams", "[ensemble]") {
-  // Against follow_grain, which flies on the scalar engine: so does the run (the lanes: test_lanes.cpp).
-  const Scene scene = small_scene({"integrator.lanes=-1"});
+  // Against follow_grain, on width 1: the run flies at its auto width, which gives the same bits.
+  const Scene scene = small_scene();
   RunOptions two;
   two.threads = 2;
   const EnsembleResult r = run_ensemble(scene, two);
@@ -415,8 +415,7 @@ TEST_CASE("CoMoments: Pearson r of a line is 1, merged halves agree with one pas
 }
 
 TEST_CASE("height_centre is height + D/2, and velocity_flux is total length over total flight time", "[ensemble]") {
-  // Against follow_grain, which flies on the scalar engine: so does the run (the lanes: test_lanes.cpp).
-  const Scene scene = small_scene({"integrator.lanes=-1"});
+  const Scene scene = small_scene();
   double length = 0.0, duration = 0.0;
   for_each_hop(scene, [&](std::uint64_t, const Hop& hop) {
     CHECK(value(hop, Quantity::HeightCentre) == Approx(value(hop, Quantity::Height) + 0.5).epsilon(1e-14));
@@ -437,8 +436,7 @@ TEST_CASE("height_centre is height + D/2, and velocity_flux is total length over
 
 TEST_CASE("joint statistics: incidence of a rebound x takeoff of the grain's next hop, length x height",
           "[ensemble]") {
-  // Against follow_grain, which flies on the scalar engine: so does the run (the lanes: test_lanes.cpp).
-  const Scene scene = small_scene({"integrator.lanes=-1"});
+  const Scene scene = small_scene();
   std::vector<double> incidence, takeoff, length, height;
   std::uint64_t last_grain = ~std::uint64_t{0};
   bool pending = false;
@@ -485,8 +483,7 @@ TEST_CASE("joint statistics: incidence of a rebound x takeoff of the grain's nex
 }
 
 TEST_CASE("samples: the first N recorded hops in grain order, with grain, hop index and start kind", "[ensemble]") {
-  // Against follow_grain, which flies on the scalar engine: so does the run (the lanes: test_lanes.cpp).
-  const Scene scene = small_scene({"integrator.lanes=-1"});
+  const Scene scene = small_scene();
   std::vector<HopSample> expected;
   for_each_hop(scene, [&](std::uint64_t g, const Hop& hop) {
     if (hop.index == 0) CHECK(hop.start == StartKind::Entrainment);
@@ -520,8 +517,7 @@ TEST_CASE("samples: the first N recorded hops in grain order, with grain, hop in
 
 TEST_CASE("hops_rebound: the histograms of the recorded hops that started with a rebound, any thread count",
           "[ensemble]") {
-  // Against follow_grain, which flies on the scalar engine: so does the run (the lanes: test_lanes.cpp).
-  const Scene scene = small_scene({"bed.entrainment=\"fixed\"", "integrator.lanes=-1"});
+  const Scene scene = small_scene({"bed.entrainment=\"fixed\""});
   std::vector<Histogram> expected;
   for (int q = 0; q < kQuantityCount; ++q) expected.emplace_back(histogram_spec(scene, static_cast<Quantity>(q)));
   std::uint64_t rebound = 0, entrained = 0, rests = 0;

@@ -15,7 +15,7 @@
 #include "saltation/core/errors.hpp"
 #include "saltation/core/progress.hpp"
 #include "saltation/ensemble/ensemble.hpp"
-#include "saltation/flight/lanes.hpp"
+#include "saltation/flight/runner.hpp"
 
 using namespace saltation;
 
@@ -52,39 +52,32 @@ void require_identical(const EnsembleResult& a, const EnsembleResult& b) {
   }
   CHECK(same_bits(a.velocity_flux.value, b.velocity_flux.value));
 }
-}  // namespace
 
-TEST_CASE("lane widths 1, 2, 4 and 8 give bit-identical ensembles", "[ensemble][lanes]") {
-  const Scene scene = mean_flow_scene();
+std::string engine_of(int width) { return "lanes: " + std::to_string(width) + " (" + flight::lane_isa(width) + ")"; }
+
+// The scene's ensemble on one thread at widths 2, 4 and 8 (those this CPU runs) against width 1.
+EnsembleResult require_widths_identical(const Scene& scene) {
   const EnsembleResult one = run_with(scene, 1, 1);
-  CHECK(one.engine == "lanes: 1 (scalar)");
+  CHECK(one.engine.rfind(engine_of(1), 0) == 0);
   for (int width : {2, 4, 8}) {
     if (width > flight::widest_lanes()) continue;  // this CPU lacks the instruction set
     const EnsembleResult r = run_with(scene, width, 1);
-    CHECK(r.engine == std::string("lanes: ") + std::to_string(width) + " (" + flight::lane_isa(width) + ")");
+    CHECK(r.engine.rfind(engine_of(width), 0) == 0);
     require_identical(one, r);
   }
+  return one;
+}
+}  // namespace
+
+TEST_CASE("lane widths 1, 2, 4 and 8 give bit-identical ensembles", "[ensemble][lanes]") {
+  CHECK(require_widths_identical(mean_flow_scene()).engine == "lanes: 1 (scalar)");
 }
 
 TEST_CASE("with turbulence, lane widths 1, 2, 4 and 8 give bit-identical ensembles", "[ensemble][lanes]") {
   const Scene scene = mean_flow_scene({"flow.turbulence=nezu-nakagawa", "ensemble.grains=24"});
-  const EnsembleResult one = run_with(scene, 1, 1);
+  const EnsembleResult one = require_widths_identical(scene);
   CHECK(one.outcomes[static_cast<int>(Outcome::Rebound)] > 0);
-  for (int width : {2, 4, 8})
-    if (width <= flight::widest_lanes()) require_identical(one, run_with(scene, width, 1));
   require_identical(one, run_with(scene, 0, 2));  // and for threads
-}
-
-TEST_CASE("with turbulence, the lanes agree with the scalar engine within the standard error", "[ensemble][lanes]") {
-  const Scene scene = mean_flow_scene({"flow.turbulence=nezu-nakagawa", "ensemble.grains=200"});
-  const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
-  // The fluid seen is drawn at sample times the steps end on, so the two engines draw the same samples; the
-  // last-bit differences of the controller grow over a chaotic hop sequence, hence the standard-error bound.
-  for (int q = 0; q < kQuantityCount; ++q) {
-    const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
-    INFO(to_string(l.quantity));
-    CHECK(std::abs(l.moments.mean - s.moments.mean) < 2.0 * s.stderr_of_mean);
-  }
 }
 
 TEST_CASE("with Basset, lane widths 1, 2, 4 and 8 give bit-identical ensembles", "[ensemble][lanes][basset]") {
@@ -94,45 +87,38 @@ TEST_CASE("with Basset, lane widths 1, 2, 4 and 8 give bit-identical ensembles",
       INFO(kernel << ", " << turbulence);
       const Scene scene = mean_flow_scene({"forces.basset=on", std::string("forces.basset_kernel=") + kernel,
                                            std::string("flow.turbulence=") + turbulence, "ensemble.grains=16"});
-      const EnsembleResult one = run_with(scene, 1, 1);
-      CHECK(one.engine == "lanes: 1 (scalar)");
+      const EnsembleResult one = require_widths_identical(scene);
       CHECK(one.outcomes[static_cast<int>(Outcome::Rebound)] > 0);
-      for (int width : {2, 4, 8})
-        if (width <= flight::widest_lanes()) require_identical(one, run_with(scene, width, 1));
       require_identical(one, run_with(scene, 0, 2));  // and for threads
     }
   }
 }
 
-TEST_CASE("with Basset, the lanes agree with the scalar engine within the Monte Carlo standard error",
-          "[ensemble][lanes][basset]") {
-  for (const char* kernel : {"mei-adrian", "creeping"}) {
-    INFO(kernel);
-    const Scene scene = mean_flow_scene({"forces.basset=on", std::string("forces.basset_kernel=") + kernel,
-                                         "ensemble.grains=300"});
-    const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
-    // The same history and modes; the lanes' exp (fast_exp) and controller differ from glibc's in the last bits.
-    for (int q = 0; q < kQuantityCount; ++q) {
-      const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
-      INFO(to_string(l.quantity));
-      CHECK(std::abs(l.moments.mean - s.moments.mean) < 0.1 * s.stderr_of_mean);
-      CHECK(l.moments.n == Approx(s.moments.n).epsilon(0.01));
-    }
-    CHECK(static_cast<double>(lanes.rhs_evaluations) ==
-          Approx(static_cast<double>(scalar.rhs_evaluations)).epsilon(0.05));
-  }
+TEST_CASE("landing-position, stochastic collisions, every stepper and composed terms: the same bits at every width",
+          "[ensemble][lanes]") {
+  const std::vector<std::string> feature = GENERATE(
+      std::vector<std::string>{"bed.collision_angle_pdf=landing-position"},
+      std::vector<std::string>{"bed.collision_angle_pdf=landing-position", "forces.basset=on"},
+      std::vector<std::string>{"grain_collisions.mode=stochastic", "grain_collisions.concentration=0.05"},
+      std::vector<std::string>{"integrator.stepper=tsitouras"}, std::vector<std::string>{"integrator.stepper=verner"},
+      std::vector<std::string>{"forces.lift=none"});
+  INFO(feature.front());
+  std::vector<std::string> overrides = feature;
+  overrides.push_back("ensemble.grains=16");
+  require_widths_identical(mean_flow_scene(overrides));
 }
 
-TEST_CASE("with Basset and turbulence, the lanes agree with the scalar engine within the standard error",
-          "[ensemble][lanes][basset]") {
-  const Scene scene = mean_flow_scene({"forces.basset=on", "flow.turbulence=nezu-nakagawa", "ensemble.grains=100"});
-  const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
-  // As without Basset: last-bit differences grow over a chaotic hop sequence, hence the standard-error bound.
-  for (int q = 0; q < kQuantityCount; ++q) {
-    const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
-    INFO(to_string(l.quantity));
-    CHECK(std::abs(l.moments.mean - s.moments.mean) < 2.0 * s.stderr_of_mean);
-  }
+TEST_CASE("at a few hundred grains on 2 threads, width 1 and the widest give bit-identical ensembles",
+          "[ensemble][lanes]") {
+  const std::vector<std::string> extra = GENERATE(
+      std::vector<std::string>{"ensemble.grains=300"},
+      std::vector<std::string>{"flow.turbulence=nezu-nakagawa", "ensemble.grains=200"},
+      std::vector<std::string>{"forces.basset=on", "forces.basset_kernel=mei-adrian", "ensemble.grains=300"},
+      std::vector<std::string>{"forces.basset=on", "forces.basset_kernel=creeping", "ensemble.grains=300"},
+      std::vector<std::string>{"forces.basset=on", "flow.turbulence=nezu-nakagawa", "ensemble.grains=100"});
+  INFO(extra.front());
+  const Scene s = mean_flow_scene(extra);
+  require_identical(run_with(s, 1, 2), run_with(s, 0, 2));
 }
 
 TEST_CASE("the lanes' results are bit-identical for 1, 2 and 3 threads", "[ensemble][lanes]") {
@@ -140,21 +126,6 @@ TEST_CASE("the lanes' results are bit-identical for 1, 2 and 3 threads", "[ensem
   const EnsembleResult a = run_with(scene, 0, 1);
   require_identical(a, run_with(scene, 0, 2));
   require_identical(a, run_with(scene, 0, 3));
-}
-
-TEST_CASE("the lanes agree with the scalar engine within the Monte Carlo standard error", "[ensemble][lanes]") {
-  const Scene scene = mean_flow_scene({"ensemble.grains=300"});
-  const EnsembleResult lanes = run_with(scene, 0, 2), scalar = run_with(scene, -1, 2);
-  CHECK(scalar.engine == "scalar (integrator.lanes = -1)");
-  // The same streams and right-hand side; only the step controller's powers differ (fast_exp/fast_log instead
-  // of std::pow), an integration error far below rtol, so the two agree far inside one standard error.
-  for (int q = 0; q < kQuantityCount; ++q) {
-    const QuantityStats &l = lanes.quantities[q], &s = scalar.quantities[q];
-    INFO(to_string(l.quantity));
-    CHECK(std::abs(l.moments.mean - s.moments.mean) < 0.1 * s.stderr_of_mean);
-    CHECK(l.moments.n == Approx(s.moments.n).epsilon(0.01));
-  }
-  CHECK(static_cast<double>(lanes.rhs_evaluations) == Approx(static_cast<double>(scalar.rhs_evaluations)).epsilon(0.05));
 }
 
 TEST_CASE("lanes refill as grains end after very different hop counts, and every hop is accounted", "[ensemble][lanes]") {
@@ -187,17 +158,22 @@ TEST_CASE("lanes refill as grains end after very different hop counts, and every
   require_identical(r, run_with(scene, 1, 1, 100000));
 }
 
-TEST_CASE("scenes the lanes do not cover run on the scalar engine and say why", "[ensemble][lanes]") {
-  CHECK(flight_engine(mean_flow_scene()).rfind("lanes: ", 0) == 0);
-  CHECK(flight_engine(mean_flow_scene({"forces.basset=on"})).rfind("lanes: ", 0) == 0);
-  CHECK(flight_engine(mean_flow_scene({"forces.basset=on", "bed.collision_angle_pdf=landing-position"})) ==
-        "scalar (landing-position not vectorised)");
-  CHECK(flight_engine(mean_flow_scene({"flow.turbulence=nezu-nakagawa"})).rfind("lanes: ", 0) == 0);
-  const std::string few = flight_engine(mean_flow_scene({"ensemble.grains=3"}));
-  CHECK(few.rfind(flight::widest_lanes() > 1 ? "scalar (fewer than 2 x " : "lanes: 1", 0) == 0);
+TEST_CASE("every scene runs on the lanes, auto narrows them for few grains, the engine names the width",
+          "[ensemble][lanes]") {
+  const std::string widest = engine_of(flight::widest_lanes());
+  CHECK(flight_engine(mean_flow_scene()) == widest);
+  CHECK(flight_engine(mean_flow_scene({"forces.basset=on"})) == widest);
+  CHECK(flight_engine(mean_flow_scene({"forces.basset=on", "bed.collision_angle_pdf=landing-position"})) == widest);
+  CHECK(flight_engine(mean_flow_scene({"flow.turbulence=nezu-nakagawa"})) == widest);
+  CHECK(flight_engine(mean_flow_scene({"forces.lift=none"})) == widest + ", composed terms");
+  // Auto halves the width while the grains are fewer than 2 per lane.
+  CHECK(flight_engine(mean_flow_scene({"ensemble.grains=3"})) == "lanes: 1 (scalar)");
+  if (flight::widest_lanes() >= 2) CHECK(flight_engine(mean_flow_scene({"ensemble.grains=5"})) == engine_of(2));
   Scene odd = mean_flow_scene();
   odd.integrator.lanes = 3;
   CHECK_THROWS_AS(flight_engine(odd), InputError);
+  CHECK_THROWS_WITH(mean_flow_scene({"integrator.lanes=-1"}),
+                    Catch::Contains("no longer accepted: the scalar engine is integrator.lanes = 1"));
 }
 
 TEST_CASE("a signal during a hop in the lanes stops the run at the next step", "[ensemble][lanes][interrupt]") {
