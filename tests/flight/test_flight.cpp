@@ -367,6 +367,75 @@ TEST_CASE("default scene: a realistic hop, observer sees every step", "[flight]"
   // (The comparison with odeint's dopri5 on this hop moved to bench/bench_integrator.cpp with the odeint stepper.)
 }
 
+namespace {
+// Flights on the engine of `width`, more than its lanes (they refill): each one's trajectory samples and
+// results as doubles, and its events' counts.
+struct LaneFlights {
+  std::vector<std::vector<double>> bits;
+  std::uint64_t collisions = 0, fluid_samples = 0, contacts = 0;
+};
+
+LaneFlights lane_flights(const Scene& scene, int width) {
+  constexpr int n = 19;
+  const SaltationModel model(scene);
+  const flight::FlightSetup m = flight::make_flight_setup(scene);
+  LaneFlights r;
+  r.bits.resize(n);
+  std::vector<Engine> engines;
+  std::vector<FluidPath> fluids;
+  std::vector<TrajectoryObserver> observers;
+  for (int k = 0; k < n; ++k) {
+    engines.push_back(make_stream(2, k));
+    fluids.push_back(model.start_fluid(engines.back()));
+    observers.push_back([&bits = r.bits[k]](const TrajectorySample& p) {
+      bits.insert(bits.end(), {p.t, p.position.x(), p.position.y(), p.velocity.x(), p.velocity.y(), 1.0 * p.step_end});
+    });
+  }
+  std::vector<flight::FlightJob> jobs;
+  for (int k = 0; k < n; ++k)
+    jobs.push_back({Vec2(0.04 + 0.005 * k, 0.03 + 0.01 * (k % 7)), &engines[k], &fluids[k], BedPlace{}, &observers[k], 2});
+  testing::Jobs feeder(jobs);
+  flight::make_lane_runner(m, width)->fly(m, feeder);
+  for (int k = 0; k < n; ++k) {
+    const Flight& f = feeder.flights()[k];
+    r.bits[k].insert(r.bits[k].end(), {f.length, f.height, f.duration, f.impact_velocity.x(), f.impact_velocity.y(),
+                                       1.0 * f.steps, 1.0 * f.rhs_evaluations, f.contact_alpha.value_or(-1.0),
+                                       fluids[k].t_to});
+    r.collisions += f.grain_collisions;
+    r.fluid_samples += f.fluid_samples;
+    r.contacts += f.contact_alpha.has_value();
+  }
+  return r;
+}
+}  // namespace
+
+TEST_CASE("the engine's lanes give each flight and its trajectory the bits of width 1", "[flight][lanes]") {
+  Scene s = sand_log_law();
+  SECTION("turbulence and stochastic collisions") {
+    s.flow.turbulence = Turbulence::NezuNakagawa;
+    s.grain_collisions.mode = GrainCollisionMode::Stochastic;
+    s.grain_collisions.concentration = 0.025;
+    s.grain_collisions.relative_speed = 0.035;
+  }
+  SECTION("landing-position with Basset") {
+    s.bed.law.angle_pdf = CollisionAnglePdf::LandingPosition;
+    s.forces.basset = BassetMode::On;
+  }
+  const LaneFlights one = lane_flights(s, 1);
+  CHECK(one.bits.front().size() > 100);  // the trajectory's samples
+  if (s.grain_collisions.mode == GrainCollisionMode::Stochastic) {
+    CHECK(one.collisions > 0);
+    CHECK(one.fluid_samples > 0);
+  } else {
+    CHECK(one.contacts == one.bits.size());
+  }
+  for (int width : {2, 4, 8}) {
+    if (width > flight::widest_lanes()) continue;  // this CPU lacks the instruction set
+    INFO("width " << width);
+    CHECK(lane_flights(s, width).bits == one.bits);
+  }
+}
+
 TEST_CASE("grain collisions: eq 16 mean force and the Poisson rate of stochastic collisions", "[flight][collisions]") {
   // Mean force, drag off, uniform flow: (s + C_m) v' = -(s - 1) g + (s + C_m) 2 v j_y / t_mft, linear in v, with
   // the flux-weighted eq 15 for V0 = (0, 1), paper law: j = -(1 + e)/3 (-f, 1) (docs/flight.md).
