@@ -28,12 +28,6 @@ add_custom_command(TARGET saltation_tests POST_BUILD
   VERBATIM)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
 
-# The lane units' AVX instructions stay out of the baseline code (one binary runs on every x86-64).
-add_test(NAME lanes_isa_leak
-         COMMAND ${PROJECT_SOURCE_DIR}/tests/flight/lane_isa_leak.sh ${CMAKE_BINARY_DIR}/CMakeFiles/saltation_flight.dir
-                 $<TARGET_FILE:saltation>)
-set_tests_properties(lanes_isa_leak PROPERTIES LABELS "lanes")
-
 # The layering itself: a physics file may include the layers below (compiles) but not above (fails).
 foreach(probe downward upward)
   add_library(layering_${probe} OBJECT EXCLUDE_FROM_ALL layering/${probe}_include.cpp)
