@@ -42,7 +42,9 @@ class Flights {
   static constexpr int W = Stepper::width;
   using St = Stepper;
   using State = typename Sys::State;
-  Flights(const FlightSetup& m, const Sys& sys) : m_(m), sys_(sys), st_(m.scene.integrator.rtol, m.scene.integrator.atol) {
+  Flights(const FlightSetup& m, const Sys& sys)
+      : m_(m), limits_{m.scene.integrator.max_steps, m.top, m.scene.integrator.max_hop_time, m.bed_contact}, sys_(sys),
+        st_(m.scene.integrator.rtol, m.scene.integrator.atol) {
     if constexpr (kTurbulent) sys_.flow.lanes = &lane_paths_;  // lane j sees paths_[j], as lane vectors
   }
 
@@ -72,6 +74,7 @@ class Flights {
   static constexpr bool kTurbulent = is_turbulent_v<typename Sys::Flow>;
   struct LaneState {
     bool active = false;
+    bool plain = true;  // no sphere-row bed, no grain collisions, no observer (events<false>)
     int tries = 0;  // rejected attempts of the current step
     double t_end = 0.0;
     ApexObserver apex;
@@ -172,33 +175,39 @@ class Flights {
   // The step failures: max_steps accepted steps, a step size underflow, 100 rejections in a row.
   bool fails_before_try(int j) const {
     const double h = st_.step_size(j), t = st_.current_time(j);
-    return lanes_[j].f.steps >= m_.scene.integrator.max_steps || !(h > 1e-13 * std::max(1.0, std::abs(t))) ||
+    return lanes_[j].f.steps >= limits_.max_steps || !(h > 1e-13 * std::max(1.0, std::abs(t))) ||
            lanes_[j].tries >= 100;
   }
 
   // After lane j's accepted step: the impact (within the part of the step before a collision), the apex, the
   // trajectory, the surface, the time limit, then the collision and the fluid clock; true when the flight ends.
+  // A flight without the rare events (a sphere-row bed, grain collisions, an observer) takes the loop compiled
+  // without their checks.
+  bool events(int j, FlightStatus& status) { return lanes_[j].plain ? events<false>(j, status) : events<true>(j, status); }
+  template <bool kRare>
   bool events(int j, FlightStatus& status) {
     LaneState& l = lanes_[j];
     LaneView<St> view{st_, j};
     ++l.f.steps;
     const double t0 = view.previous_time(), t1 = view.current_time();
-    const bool collides = l.clock.next() <= t1;
+    const bool collides = kRare && l.clock.next() <= t1;
     const double t_stop = collides ? l.clock.next() : t1;
-    const ImpactEvent impact = m_.bed_contact ? contact(j, t0, t_stop) : ImpactEvent::locate_in(view, t0, t_stop);
+    const bool bed_contact = kRare && limits_.bed_contact;
+    const ImpactEvent impact = bed_contact ? contact(j, t0, t_stop) : ImpactEvent::locate_in(view, t0, t_stop);
     l.t_end = impact.t;
     l.apex.observe(view, t0, l.t_end);
-    l.recorder.observe(view, t0, t1, l.t_end);
+    if constexpr (kRare) l.recorder.observe(view, t0, t1, l.t_end);
     if (impact.landed) {
       status = FlightStatus::Landed;
-      if (m_.bed_contact) l.contact.record(view, l.t_end, l.f);
+      if (bed_contact) l.contact.record(view, l.t_end, l.f);
       return true;
     }
-    if (const auto end = surface_or_time_limit(m_, view, l.t_end)) {
-      status = *end;
+    const bool above = value_at(view, l.t_end, 1) > limits_.top;  // the grain's top above the water surface
+    if (above || l.t_end > limits_.max_hop_time) {
+      status = above ? FlightStatus::AboveSurface : FlightStatus::Suspended;
       return true;
     }
-    if (m_.bed_contact)
+    if (bed_contact)
       BedContactEvent::limit_next_step(view);
     else
       ImpactEvent::limit_next_step(view);
@@ -229,7 +238,8 @@ class Flights {
       return 0;
     }
     const double y0 = m_.bed_contact ? job.place.y : ImpactEvent::start_height();
-    l = LaneState{true, 0, 0.0, ApexObserver{y0}, Flight{}, job, CollisionClock{}, BedContactEvent(job.place),
+    const bool plain = !limits_.bed_contact && !m_.stochastic && !(job.observer && *job.observer);
+    l = LaneState{true, plain, 0, 0.0, ApexObserver{y0}, Flight{}, job, CollisionClock{}, BedContactEvent(job.place),
                   TrajectoryRecorder(m_, job.observer, job.dense_samples)};
     l.f.takeoff_velocity = job.takeoff;
     State x{};
@@ -249,7 +259,14 @@ class Flights {
     return 1;
   }
 
+  // The scene's limits, read at every step (copies: no load through the setup).
+  struct Limits {
+    std::uint64_t max_steps;
+    double top, max_hop_time;
+    bool bed_contact;
+  };
   const FlightSetup& m_;
+  const Limits limits_;
   Sys sys_;  // its flow's lanes point at lane_paths_ (turbulent flows)
   St st_;
   std::array<LaneState, W> lanes_{};

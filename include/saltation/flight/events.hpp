@@ -213,14 +213,6 @@ class BedContactEvent {
   bool cleared_ = false;  // the gap has been positive: the grain is off the bed
 };
 
-// Events: the grain's top above the water surface, and the hop time limit; checked at t_end.
-template <class Stepper>
-[[gnu::always_inline]] inline std::optional<FlightStatus> surface_or_time_limit(const FlightSetup& m, const Stepper& st, double t_end) {
-  if (value_at(st, t_end, 1) > m.top) return FlightStatus::AboveSurface;
-  if (t_end > m.scene.integrator.max_hop_time) return FlightStatus::Suspended;
-  return std::nullopt;
-}
-
 // Event: the stochastic grain-collision clock, Poisson arrivals of rate 1 / t_mft (never when off).
 class CollisionClock {
  public:
