@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Work-precision figure from bench_precision's CSV: CPU time per hop against the bias of three ensemble means.
+"""Work-precision figure from bench_precision's CSV: RHS evaluations per hop against the bias of six means.
 
     /usr/bin/python3 bench/plot_work_precision.py [CSV] [PNG] [TITLE]
     (default docs/figures/work_precision.csv -> docs/figures/work_precision.png, "default scene")
@@ -15,54 +15,60 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
-STATS = [("length", "mean hop length"), ("height_centre", "mean centre height"),
-         ("takeoff_angle", "mean takeoff angle")]
-STYLE = {"dormand-prince": ("o-", "C0"), "tsitouras": ("s-", "C1"), "verner": ("^-", "C2")}
-FLOOR = 1e-10  # values below this (the reference itself) are drawn at it
+MEANS = [("length", "mean hop length"), ("height", "mean height"), ("height_centre", "mean centre height"),
+         ("velocity", "mean velocity"), ("takeoff_angle", "mean takeoff angle"),
+         ("incidence_angle", "mean incidence angle")]
+TOLERANCE = 0.1  # the criterion: |bias| within 0.1 standard error
+Y_TICKS = [20, 30, 40, 50, 60, 80, 100, 150, 200, 300, 500]
 
 
 def read(path):
     with open(path) as f:
+        header = next(line for line in f if line.startswith("#"))
+        f.seek(0)
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
-    by_stepper = {}
-    for r in rows:
-        by_stepper.setdefault(r["stepper"], []).append(r)
-    return by_stepper
+    return header[1:].strip(), rows[:-1], rows[-1]  # the last row is the reference
+
+
+def panel(ax, key, title, tests):
+    x = [float(r[f"bias_{key}_se"]) for r in tests]
+    err = [2 * float(r[f"sigma_{key}_se"]) for r in tests]
+    y = [float(r["rhs_per_hop"]) for r in tests]
+    ax.axvspan(-TOLERANCE, TOLERANCE, color="C2", alpha=0.15, lw=0, label=f"|bias| < {TOLERANCE} SE")
+    ax.axvline(0.0, color="grey", lw=0.6)
+    ax.errorbar(x, y, xerr=err, fmt="o-", color="C0", ms=4, lw=1, capsize=2, label="bias ± 2σ, all grains")
+    for r, xi, yi in zip(tests, x, y):
+        ax.annotate(r["rtol"], (xi, yi), fontsize=8, xytext=(4, 3), textcoords="offset points")
+    ax.set_yscale("log")
+    ax.margins(y=0.1)
+    ax.set_yticks([t for t in Y_TICKS if min(y) / 1.3 < t < max(y) * 1.3])
+    ax.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.yaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.xaxis.set_major_locator(matplotlib.ticker.MaxNLocator(nbins=6, steps=[1, 2, 5, 10]))
+    ax.set_title(title, fontsize=10)
+    ax.tick_params(labelsize=8)
+    ax.grid(True, which="both", lw=0.3)
 
 
 def main():
     src = Path(sys.argv[1]) if len(sys.argv) > 1 else ROOT / "docs/figures/work_precision.csv"
     out = Path(sys.argv[2]) if len(sys.argv) > 2 else ROOT / "docs/figures/work_precision.png"
-    data = read(src)
-    fig, axes = plt.subplots(1, 3, figsize=(13, 5.4), sharey=True)
-    for ax, (key, title) in zip(axes, STATS):
-        for stepper, rows in data.items():
-            marker, colour = STYLE.get(stepper, (".-", "k"))
-            y = [float(r["cpu_us_per_hop"]) for r in rows]
-            x = [max(float(r["bias_" + key + "_se"]), FLOOR) for r in rows]
-            ax.plot(x, y, marker, color=colour, label=f"{stepper}: bias (grains in step)", ms=4)
-            diff = [max(float(r["diff_" + key + "_se"]), FLOOR) for r in rows]
-            ax.plot(diff, y, ":", marker=marker[0], mfc="none", color=colour, lw=0.8, ms=3,
-                    label=f"{stepper}: paired difference (all grains)")
-            for r, xi, yi in zip(rows, x, y):
-                if stepper == "dormand-prince":
-                    ax.annotate(r["rtol"], (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points")
-        ax.axvline(0.1, color="grey", ls="--", lw=0.8)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_title(title)
-        ax.set_xlabel("|bias| / MC standard error of $10^4$ grains x 50 hops")
-        ax.grid(True, which="both", lw=0.3)
-    axes[0].set_ylabel("CPU time per hop (µs)")
-    axes[0].set_yticks([5, 10, 20, 50, 100, 200])
-    axes[0].yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, title="integrator.stepper", fontsize=7, ncol=3, loc="lower center")
     title = sys.argv[3] if len(sys.argv) > 3 else "default scene"
-    fig.suptitle(f"Work-precision, {title} (rtol $10^{{-3}}$ ... $10^{{-12}}$, atol = $10^{{-3}}$ rtol; reference "
-                 "dormand-prince at $10^{-12}$; the reference itself drawn at $10^{-10}$)", fontsize=9)
-    fig.tight_layout(rect=(0, 0.17, 1, 1))
-    fig.savefig(out, dpi=200)
+    header, tests, ref = read(src)
+    fig, axes = plt.subplots(2, 3, figsize=(12, 8.5), sharey=True)
+    for ax, (key, name) in zip(axes.flat, MEANS):
+        panel(ax, key, name, tests)
+    for ax in axes[1]:
+        ax.set_xlabel("bias / standard error of $10^4$ grains x 50 hops", fontsize=9)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("RHS evaluations per hop", fontsize=9)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=9, ncol=2, loc="lower center", frameon=False)
+    fig.suptitle(f"Work-precision, {title}: bias against rtol {ref['rtol']} "
+                 f"({float(ref['rhs_per_hop']):.0f} RHS evaluations per hop); points labelled by rtol\n"
+                 f"{header.removeprefix('bench_precision: ')}", fontsize=9)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.savefig(out, dpi=150)
     print(f"wrote {out}")
 
 
