@@ -97,14 +97,14 @@ struct EnsembleSpec {
   std::array<double, 2> takeoff_velocity{2.0, 2.0};  // first hop and re-entrainment, in u* (key: ..._ustar)
 };
 
-// The flight integrator's Runge-Kutta pair (docs/flight.md); odeint's dopri5 is compared in bench/ only.
+// The flight integrator's Runge-Kutta pair (docs/flight.md).
 enum class StepperKind { DormandPrince, Tsitouras, Verner };
 const char* to_string(StepperKind kind);
 
 struct IntegratorSpec {
   StepperKind stepper = StepperKind::DormandPrince;
-  double rtol = 1e-3;            // from the work-precision diagram (docs/performance.md); trajectory: 1e-8
-  double atol = 1e-6;            // on the state scaled by D and u* (docs/model.md)
+  double rtol = 3e-6;  // every mean of the default scene within 0.1 SE of rtol 1e-9 (docs/performance.md)
+  double atol = 3e-9;  // on the state scaled by D and u* (docs/model.md); 1e-3 rtol, as the benchmark measured
   std::uint64_t max_steps = 100000;   // per hop
   double max_hop_time = 1000.0;  // per hop, in D/u* (key: integrator.max_hop_time_D_ustar)
   int lanes = 0;  // grains per SIMD vector in ensemble runs: 1, 2, 4 or 8; 0 = the widest the CPU has
