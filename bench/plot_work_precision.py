@@ -68,7 +68,7 @@ def main():
                  f"({float(ref['rhs_per_hop']):.0f} RHS evaluations per hop); points labelled by rtol\n"
                  f"{header.removeprefix('bench_precision: ')}", fontsize=9)
     fig.tight_layout(rect=(0, 0.04, 1, 1))
-    fig.savefig(out, dpi=150)
+    fig.savefig(out, dpi=200)
     print(f"wrote {out}")
 
 
