@@ -45,7 +45,7 @@ Scene default_scene_of(std::uint64_t grains, std::vector<std::string> extra = {}
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", overrides);
 }
 
-// The scene's turbulence in the flight's units (U = u*), for a model that has none before issue 7 point 4.
+// The scene's turbulence in the flight's units (U = u*), for a model built without it.
 OpenChannelTurbulence scene_turbulence(const Scene& s) {
   const double D = s.sediment.diameter;
   return {1.0, s.flow.karman, s.flow.zero_plane_depth / D, s.flow.depth / D,
@@ -215,7 +215,7 @@ std::vector<Histogram> default_scene_histograms(EntrainmentLaw entrainment) {
 }
 }  // namespace
 
-// Issue 7 point 5: no bin of length, height or takeoff angle holds more than 3 times the mean of its four
+// No bin of length, height or takeoff angle holds more than 3 times the mean of its four
 // neighbours. The fixed restart fails it in the mean flow (every re-entrained grain flies the same hop); the
 // turbulent law passes.
 TEST_CASE("spike criterion: the fixed restart piles hops into one bin, turbulent entrainment does not",

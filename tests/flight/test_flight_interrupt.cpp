@@ -1,4 +1,4 @@
-// SIGINT and SIGTERM stop a hop between integration steps (issue 9 point 8): one hop can run for minutes.
+// SIGINT and SIGTERM stop a hop between integration steps: one hop can run for minutes.
 #include <catch2/catch.hpp>
 
 #include <csignal>

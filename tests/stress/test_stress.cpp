@@ -1,4 +1,4 @@
-// The stress suite (issue 9 point 6, ctest -L stress): the engine over the corners of its accepted inputs.
+// The stress suite (ctest -L stress): the engine over the corners of its accepted inputs.
 // Nowhere a NaN or Inf, no hang (every hop ends within its step limit), every hop counted in one outcome,
 // and no energy gained at a coulomb contact. SALTATION_STRESS_SCALE (default 1) scales the sizes; the
 // sanitizer build runs a tenth of them.
