@@ -9,7 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-      -DSALTATION_FUZZ=ON -DSALTATION_BUILD_TESTS=OFF -DSALTATION_BUILD_BENCHMARKS=OFF
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DSALTATION_FUZZ=ON -DSALTATION_BUILD_TESTS=OFF \
+      -DSALTATION_BUILD_BENCHMARKS=OFF
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_cli
 corpus=build-fuzz/corpus
 mkdir -p "$corpus/scene" "$corpus/cli"
