@@ -2,7 +2,7 @@
 // parallel efficiency of run_ensemble on the default scene and its variants, at 1 and 2 threads.
 //   bench_ensemble [SCENE] [--seconds T] [--lanes-only]   (default experiments/default.toml, ~T = 1 s per run)
 // First the engine at widths 1 (scalar), 4 (AVX2) and the widest (integrator.lanes = 1, 4, 0; docs/performance.md
-// "Lane widths"), each with its speed target met or missed: hops per CPU-second, CPU ns per right-hand-side
+// "Lane widths"): hops per CPU-second, CPU ns per right-hand-side
 // evaluation per grain (the whole run's CPU time over its evaluations), evaluations per hop, the speed over width 1
 // in the same run (blind to the machine's drift), efficiency at 2 threads; then the variants table, whose term
 // sets outside the compiled ones run on the runtime-composed right-hand side (the engine column says so). Each
@@ -62,28 +62,24 @@ void size_to(Scene& scene, double seconds) {
   scene.ensemble.grains = std::max<std::uint64_t>(64, static_cast<std::uint64_t>(seconds / per_grain));
 }
 
-// The speed target of a case at `lanes` (0 = the widest, 4 = AVX2), or 0 where there is none.
-double target(double avx512, double avx2, int lanes) { return lanes == 4 ? avx2 : lanes == 0 ? avx512 : 0.0; }
-
 void scalar_versus_lanes(const std::string& scene_path, double seconds) {
   struct Case {
     const char* name;
     std::vector<std::string> overrides;
-    double target_avx512, target_avx2;  // hops per CPU-second of one thread
   };
   const std::vector<Case> cases = {
-      {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}, 0.0, 0.0},
-      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4", "integrator.atol=1e-7"}, 0.0, 0.0},
-      {"turbulence none, default rtol", {"flow.turbulence=none"}, 1e6, 6e5},
-      {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}, 0.0, 0.0},
-      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4", "integrator.atol=1e-7"}, 0.0, 0.0},
-      {"turbulent (default), default rtol", {}, 5e5, 0.0},
-      {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}, 1.5e5, 0.0},
-      {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}, 1.5e5, 0.0},
+      {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}},
+      {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4", "integrator.atol=1e-7"}},
+      {"turbulence none, default rtol", {"flow.turbulence=none"}},
+      {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}},
+      {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4", "integrator.atol=1e-7"}},
+      {"turbulent (default), default rtol", {}},
+      {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}},
+      {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}},
   };
   std::printf("lane widths; hops/s and ns/eval per CPU-second of one thread\n");
-  std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s %14s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
-              "x width1", "effic.", "cpu-eff.", "target");
+  std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
+              "x width1", "effic.", "cpu-eff.");
   for (const Case& c : cases) {
     double scalar = 0.0;  // the case's width 1: the ratio to it is blind to the machine's drift
     for (const int lanes : {1, 4, 0}) {
@@ -93,14 +89,10 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       size_to(scene, seconds);
       const auto [one, two] = measure(scene);
       if (lanes == 1) scalar = one.hops_per_cpu_second;
-      const double goal = target(c.target_avx512, c.target_avx2, lanes);
-      const std::string verdict = goal <= 0.0 ? "-"
-                                  : std::to_string(static_cast<long>(goal / 1000)) + "k " +
-                                        (one.hops_per_cpu_second >= goal ? "met" : "missed");
-      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f %14s\n", c.name, one.engine.c_str(),
+      std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f\n", c.name, one.engine.c_str(),
                   one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
-                  one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second), two.hops_per_cpu_second / one.hops_per_cpu_second,
-                  verdict.c_str());
+                  one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second),
+                  two.hops_per_cpu_second / one.hops_per_cpu_second);
       std::fflush(stdout);
     }
   }

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (fuzz/) with clang, ASan and UBSan in build-fuzz/, and runs each for
-# FUZZ_SECONDS (default 60): fuzz_scene seeded with the committed scenes (experiments/*.toml,
+# FUZZ_SECONDS (default 60), at -O0 (the build is most of its time; coverage guides the search all the same):
+# fuzz_scene seeded with the committed scenes (experiments/*.toml,
 # experiments/validation/*.toml, fuzz/corpus/scene), fuzz_cli with the command lines of fuzz/corpus/cli
 # (arguments separated by NUL bytes). A finding stops with its input in build-fuzz/crash-*; commit it as
 # a regression test (tests/config/test_fuzz_inputs.cpp, inputs in tests/config/fuzz/). libFuzzer first replays
@@ -9,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-60}
 cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DSALTATION_FUZZ=ON -DSALTATION_BUILD_TESTS=OFF \
+      "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O0 -g1 -DNDEBUG" -DSALTATION_FUZZ=ON -DSALTATION_BUILD_TESTS=OFF \
       -DSALTATION_BUILD_BENCHMARKS=OFF
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_cli
 corpus=build-fuzz/corpus

@@ -2,7 +2,7 @@
 # Bit identity over the feature matrix (ctest: identity_matrix): every scene of tests/regression/scenes writes
 # the same file at lane widths 1, 2, 4 and 8 (those this CPU runs; the same bits up to the stored scene's
 # integrator.lanes line, h5_same.py), at 1 and 2 threads, and under mpirun at 2 and 3 ranks (byte for byte) when
-# MPIEXEC is given; IDENTITY_WIDTHS (default "1 2 4 8") narrows the widths.   test_identity.sh CLI SCENE_DIR [MPIEXEC]
+# MPIEXEC is given; IDENTITY_WIDTHS (default "1 2 4 8") and IDENTITY_THREADS (default "1 2") narrow the matrix.   test_identity.sh CLI SCENE_DIR [MPIEXEC]
 set -euo pipefail
 cli=$1 scenes=$2 mpiexec=${3:-}
 export OMPI_MCA_btl_vader_single_copy_mechanism=none
@@ -16,7 +16,7 @@ for scene in "$scenes"/*.toml; do
   name=$(basename "$scene" .toml)
   "$cli" run "$scene" "${small[@]}" --threads 1 --set integrator.lanes=1 -o "$dir/ref.h5" >/dev/null
   for width in ${IDENTITY_WIDTHS:-1 2 4 8}; do
-    for threads in 1 2; do
+    for threads in ${IDENTITY_THREADS:-1 2}; do
       status=0
       "$cli" run "$scene" "${small[@]}" --threads "$threads" --set integrator.lanes=$width -o "$dir/w.h5" \
         >/dev/null 2>"$dir/err" || status=$?
