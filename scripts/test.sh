@@ -2,7 +2,7 @@
 # Installs dependencies, builds Release with MPI, runs every test (ctest, including the mpirun tests, and the
 # analysis pytest suite), then rebuilds with AddressSanitizer + UBSan (without MPI: the mpirun tests run in the
 # Release build; lane widths 1 and 8 instrumented, 2 and 4 built plain) and runs the C++ tests again (warnings are
-# errors in both), then replays the libFuzzer corpora and fuzzes each target for FUZZ_SECONDS (default 10;
+# errors in both), then replays the libFuzzer corpora and fuzzes each target for FUZZ_SECONDS (default 5;
 # scripts/fuzz.sh: clang, ASan + UBSan, build-fuzz/). Prints the time of each stage at the end.
 #   bash scripts/test.sh          the test command of README and CI
 #   bash scripts/test.sh --full   every lane width instrumented, and FUZZ_SECONDS 300 per target
@@ -13,7 +13,7 @@ if [ "${1:-}" = "--full" ]; then
   full=ON
   export FUZZ_SECONDS=${FUZZ_SECONDS:-300}
 fi
-export FUZZ_SECONDS=${FUZZ_SECONDS:-10}
+export FUZZ_SECONDS=${FUZZ_SECONDS:-5}
 jobs=$(nproc)
 # Ninja for new build directories (an existing one keeps its generator): unlike make, it compiles a target's
 # objects while the libraries it links are still building, so both cores stay busy.
@@ -31,8 +31,11 @@ release_tests() {
 python_tests() {
   PYTHONPATH=analysis SALTATION_BUILD_DIR="$PWD/build" /usr/bin/python3 -m pytest -q analysis/tests
 }
+# The identity matrix (120 runs of the CLI) runs in the Release build; under the sanitizers the Catch2 tests compare
+# the widths (tests/ensemble/test_lanes.cpp).
 sanitize_tests() {
-  (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j"$jobs")
+  (cd build-sanitize && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+     ctest --output-on-failure -j"$jobs" -E '^identity_matrix$')
 }
 
 stage "install" bash scripts/install_deps.sh

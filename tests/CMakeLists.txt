@@ -45,7 +45,8 @@ add_test(NAME identity_matrix
                  ${CMAKE_CURRENT_SOURCE_DIR}/regression/scenes $<$<BOOL:${SALTATION_MPI}>:${MPIEXEC_EXECUTABLE}>)
 set_tests_properties(identity_matrix PROPERTIES LABELS "identity;cli;lanes" TIMEOUT 600)
 if(SALTATION_SANITIZE AND NOT SALTATION_SANITIZE_ALL_WIDTHS)
-  # The instrumented widths, one thread (threads and ranks are checked in the Release build).
+  # The instrumented widths, one thread (threads and ranks are checked in the Release build; scripts/test.sh runs
+  # it there only).
   set_tests_properties(identity_matrix PROPERTIES ENVIRONMENT "IDENTITY_WIDTHS=1 8;IDENTITY_THREADS=1")
 else()
   # The engine's AVX units define no weak symbol with AVX code outside their namespace (scripts/check_isa_symbols.py).
