@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,9 +23,9 @@ void add_sweep_command(CLI::App& app);
 // saltation help [COMMAND]: prints what --help prints. Register it last: it lists the other commands.
 void add_help_command(CLI::App& app);
 
-// The integer `text` of `option` (`what` it sets), in [min, INT64_MAX]; CLI11 would silently saturate.
+// The integer `text` of `option` (`what` it sets), in [min, max]; CLI11 would silently saturate.
 std::int64_t parse_integer(const std::string& option, const std::string& what, const std::string& text,
-                           std::int64_t min);
+                           std::int64_t min, std::int64_t max = std::numeric_limits<std::int64_t>::max());
 // "key=text" for an integer shortcut option (--seed S: ensemble.seed=S), checked by parse_integer.
 std::string integer_override(const std::string& option, const std::string& key, const std::string& text,
                              std::int64_t min);

@@ -20,12 +20,12 @@
 namespace saltation::cli {
 
 std::int64_t parse_integer(const std::string& option, const std::string& what, const std::string& text,
-                           std::int64_t min) {
+                           std::int64_t min, std::int64_t max) {
   std::int64_t value = 0;
   const auto [end, err] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (err != std::errc() || end != text.data() + text.size() || value < min)
-    throw InputError(option + " (" + what + ") must be an integer in [" + std::to_string(min) +
-                     ", 9223372036854775807], got '" + text + "'");
+  if (err != std::errc() || end != text.data() + text.size() || value < min || value > max)
+    throw InputError(option + " (" + what + ") must be an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "], got '" + text + "'");
   return value;
 }
 

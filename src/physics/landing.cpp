@@ -42,12 +42,17 @@ std::vector<double> ray_cast_alphas(double incidence, std::uint64_t samples, std
 }
 
 std::vector<Rebound> sample_splashes(double incidence, const BedLaw& bed, std::uint64_t samples, std::uint64_t seed) {
-  Engine engine = make_stream(seed, 0);
-  const Vec2 impact(std::cos(incidence), -std::sin(incidence));
   std::vector<Rebound> out;
   out.reserve(samples);
-  for (std::uint64_t i = 0; i < samples; ++i) out.push_back(splash(impact, bed, engine));
+  for_each_splash(incidence, bed, samples, seed, [&](const Rebound& r) { out.push_back(r); });
   return out;
+}
+
+void for_each_splash(double incidence, const BedLaw& bed, std::uint64_t samples, std::uint64_t seed,
+                     const std::function<void(const Rebound&)>& visit) {
+  Engine engine = make_stream(seed, 0);
+  const Vec2 impact(std::cos(incidence), -std::sin(incidence));
+  for (std::uint64_t i = 0; i < samples; ++i) visit(splash(impact, bed, engine));
 }
 
 BedPlace random_bed_place(Engine& engine) {

@@ -2,8 +2,12 @@
 // the --json summary, and bad input.
 #include <catch2/catch.hpp>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -33,6 +37,26 @@ Result cli(const std::string& args) {
 }
 
 // The alpha column (radians) of a splash CSV; checks the header and the outcome words.
+// The peak resident memory (KB) of `saltation splash ARGS` with its output discarded.
+long peak_memory_kb(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {SALTATION_CLI, "splash"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> raw;
+  for (std::string& a : argv) raw.push_back(a.data());
+  raw.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), environ) == 0);
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  struct rusage usage {};
+  REQUIRE(::wait4(pid, &status, 0, &usage) == pid);
+  REQUIRE((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+  return usage.ru_maxrss;
+}
+
 std::vector<double> alpha_column(const std::string& csv) {
   std::istringstream in(csv);
   std::string line;
@@ -90,7 +114,10 @@ TEST_CASE("cli splash: bad input exits 2 naming the option and its range", "[cli
       {"splash --incidence 0", "--incidence must be in (0, 90)"},
       {"splash --incidence 95", "--incidence must be in (0, 90)"},
       {"splash --incidence 30 --law ray", "--law must be one of uniform, landing-position"},
-      {"splash --incidence 30 --samples 0", "--samples"},
+      {"splash --incidence 30 --samples 0", "--samples (number of splashes) must be an integer in [1, 1000000000], got '0'"},
+      {"splash --incidence 30 --samples 1000000001 --json",
+       "--samples (number of splashes) must be an integer in [1, 1000000000], got '1000000001'"},
+      {"splash --incidence 30 --samples 2147483648", "--samples (number of splashes) must be an integer in [1, 1000000000]"},
       {"splash --incidence 30 --seed -1", "--seed"},
       {"splash --incidence 30 --restitution 2", "--restitution must be"},
       {"splash --incidence 30 --mass-ratio 0", "--mass-ratio must be in [1e-100, 1e100] (inf allowed), got 0"},
@@ -101,5 +128,42 @@ TEST_CASE("cli splash: bad input exits 2 naming the option and its range", "[cli
     INFO(args << " -> " << r.out);
     CHECK(r.code == 2);
     CHECK(r.out.find(message) != std::string::npos);
+  }
+}
+
+TEST_CASE("cli splash: memory does not grow with --samples", "[cli][landing]") {
+  // 100 000 and 1 000 000 samples, with --json (the quantiles) and as CSV: the same peak memory within 8 MB
+  // (keeping every sample took ~50 MB more).
+  for (const std::vector<std::string>& extra : {std::vector<std::string>{"--json"}, std::vector<std::string>{}}) {
+    std::vector<std::string> small = {"--incidence", "30", "--samples", "100000"}, large = small;
+    large[3] = "1000000";
+    small.insert(small.end(), extra.begin(), extra.end());
+    large.insert(large.end(), extra.begin(), extra.end());
+    const long grown = peak_memory_kb(large) - peak_memory_kb(small);
+    INFO("peak memory grew by " << grown << " KB" << (extra.empty() ? " (CSV)" : " (--json)"));
+    CHECK(grown < 8 * 1024);
+  }
+}
+
+TEST_CASE("cli splash: the --json quantiles are within 1e-4 deg of the samples' own", "[cli][landing]") {
+  saltation::testing::TempDir dir("cli-splash-q");
+  const std::string file = (dir.path / "s.csv").string();
+  for (const std::string law : {"uniform", "landing-position"}) {
+    const Result r = cli("splash --incidence 20 --law " + law + " --samples 20001 --seed 9 --json -o " + file);
+    REQUIRE(r.code == 0);
+    std::vector<double> alpha = alpha_column(saltation::testing::slurp(file));
+    REQUIRE(alpha.size() == 20001);
+    std::sort(alpha.begin(), alpha.end());
+    for (int p : {5, 25, 50, 75, 95}) {
+      // Linear interpolation between the order statistics, as numpy's default.
+      const double pos = p / 100.0 * (alpha.size() - 1);
+      const std::size_t i = static_cast<std::size_t>(pos);
+      const double exact = (alpha[i] + (pos - i) * (alpha[i + 1] - alpha[i])) / deg;
+      const std::string key = "\"q" + std::to_string(p) + "\": ";
+      const std::size_t at = r.out.find(key);
+      REQUIRE(at != std::string::npos);
+      INFO(law << " q" << p);
+      CHECK(std::abs(std::stod(r.out.substr(at + key.size())) - exact) <= 1e-4);
+    }
   }
 }

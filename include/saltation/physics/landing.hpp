@@ -2,6 +2,7 @@
 // Independent check of the splash laws: a straight approach cast against the bed row (bed.hpp's
 // geometry, unit D) from a landing offset, and a splash sampler for `saltation splash`.
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "saltation/physics/bed.hpp"
@@ -18,6 +19,9 @@ std::vector<double> ray_cast_alphas(double incidence, std::uint64_t samples, std
 
 // `samples` splashes of a unit-speed straight approach at `incidence`, from stream (seed, 0).
 std::vector<Rebound> sample_splashes(double incidence, const BedLaw& bed, std::uint64_t samples, std::uint64_t seed);
+// The same splashes handed to `visit` one at a time, none kept (`saltation splash` at any sample count).
+void for_each_splash(double incidence, const BedLaw& bed, std::uint64_t samples, std::uint64_t seed,
+                     const std::function<void(const Rebound&)>& visit);
 
 // The bed row seen from a flying grain (bed.collision_angle_pdf = landing-position), in the flight frame:
 // unit D, crest at y = 0, bed sphere centres at (phase + k, -1/2) for integer k. A grain's place is its
