@@ -612,6 +612,18 @@ std::vector<SceneValidator> make_validators() {
                "(histograms.Q.max - histograms.Q.min) x histograms.Q.bins finite (every edge finite), and each bin wider "
                "than 1e-12 of the edges' magnitude",
                [](const Scene& s) { return histogram_bins_violation(s); }});
+  // The hops flown, the progress and the files' hops_flown count in 64 bits (int64 in the sweep index).
+  v.push_back({"hop_count_fits", "ensemble.grains x (ensemble.hops + ensemble.burn_in) <= 2^63 - 1",
+               [](const Scene& s) -> std::optional<Violation> {
+                 const EnsembleSpec& e = s.ensemble;
+                 const auto max = static_cast<unsigned __int128>(std::numeric_limits<std::int64_t>::max());
+                 if (static_cast<unsigned __int128>(e.grains) * (e.hops + static_cast<unsigned __int128>(e.burn_in)) <= max)
+                   return std::nullopt;
+                 return violation("ensemble.grains", fmt::format("ensemble.grains x (ensemble.hops + ensemble.burn_in) = "
+                                                                 "{} x ({} + {}) must be at most {} (the hop counters are "
+                                                                 "64-bit)", e.grains, e.hops, e.burn_in,
+                                                                 std::numeric_limits<std::int64_t>::max()));
+               }});
   return v;
 }
 

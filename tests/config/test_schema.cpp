@@ -234,6 +234,22 @@ TEST_CASE("validator histogram_bins_resolvable", "[schema][validator]") {
   CHECK_FALSE(validator("histogram_bins_resolvable").check(fine).has_value());
 }
 
+TEST_CASE("validator hop_count_fits", "[schema][validator]") {
+  // grains x (hops + burn_in) beyond the 64-bit hop counters: 2^62 x 2, and hops + burn_in itself overflowing.
+  check_validator("hop_count_fits", minimal, {"ensemble.grains=4611686018427387904", "ensemble.hops=1", "ensemble.burn_in=1"},
+                  "ensemble.grains x (ensemble.hops + ensemble.burn_in) = 4611686018427387904 x (1 + 1) must be at most "
+                  "9223372036854775807 (the hop counters are 64-bit)");
+  CHECK_THAT(error_of(minimal, {"ensemble.hops=9223372036854775807", "ensemble.grains=1"}),
+             Catch::Contains("= 1 x (9223372036854775807 + 5) must be at most 9223372036854775807"));
+  CHECK_THAT(error_of(minimal, {"ensemble.grains=3037000500", "ensemble.hops=3037000500", "ensemble.burn_in=0"}),
+             Catch::StartsWith("--set ensemble.grains=3037000500: "));
+  // The largest products that fit load.
+  const Scene edge = parse_scene(minimal, {"ensemble.grains=1", "ensemble.hops=9223372036854775806", "ensemble.burn_in=1"});
+  CHECK_FALSE(validator("hop_count_fits").check(edge).has_value());
+  const Scene square = parse_scene(minimal, {"ensemble.grains=3037000499", "ensemble.hops=3037000499", "ensemble.burn_in=0"});
+  CHECK_FALSE(validator("hop_count_fits").check(square).has_value());
+}
+
 TEST_CASE("validator entrainment_needs_turbulence", "[schema][validator]") {
   check_validator("entrainment_needs_turbulence", minimal, {"bed.entrainment=turbulent"},
                   "bed.entrainment = \"turbulent\" needs turbulent fluctuations: set flow.turbulence");
@@ -262,7 +278,8 @@ TEST_CASE("every validator has its test case", "[schema][validator]") {
   CHECK(names == std::vector<std::string>{"sediment_denser_than_fluid", "flow_given_once", "velocity_matches_profile",
                                           "turbulence_needs_log_law", "depth_above_grain", "zero_plane_below_surface",
                                           "entrainment_needs_turbulence", "pivot_angles_ordered",
-                                          "histogram_max_above_min", "derived_finite", "histogram_bins_resolvable"});
+                                          "histogram_max_above_min", "derived_finite", "histogram_bins_resolvable",
+                                          "hop_count_fits"});
 }
 
 TEST_CASE("the resolved scene loads again to the same resolved scene, for every experiments/*.toml", "[schema]") {
