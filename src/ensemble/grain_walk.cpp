@@ -41,13 +41,19 @@ void measure(Hop& hop, const Scene& scene, double takeoff, double bed_level) {
   v[static_cast<int>(Quantity::HeightMeanBed)] = f.height / D - bed_level;
 }
 
-// The bed phase after a landing that did not clear the next pocket's rim; returns the next takeoff velocity.
-Vec2 roll(Hop& hop, const PocketBed& bed, const ArcState& state, FluidPath& fluid, Engine& engine) {
+// The bed phase after a landing that did not clear the next pocket's rim; returns the next takeoff velocity. On
+// the random bed the next hop starts where the grain lifted off (`place`, in the frame of the landing `end`).
+Vec2 roll(Hop& hop, const PocketBed& bed, const ArcState& state, FluidPath& fluid, Engine& engine,
+          const BedPlace& end, BedPlace& place, bool periodic) {
   BedPhase phase = bed.run(state, fluid, engine);
   hop.rest_time = phase.rested ? phase.rest_time : std::numeric_limits<double>::quiet_NaN();
   hop.reentrained = phase.lifted_off;
   hop.stayed_at_rest = !phase.lifted_off;
   hop.rolling = std::move(phase.steps);
+  if (!periodic) {
+    const Vec2 c = bed.centre(phase.end);
+    place = place_at(end, c.x() + end.phase, c.y(), false);
+  }
   return phase.velocity;
 }
 
@@ -72,10 +78,10 @@ double reduced_gravity(const Scene& scene) {
 BedPlace detail::initial_place(const BedLaw& bed, Engine& engine) {
   if (bed.geometry.periodic())
     return bed.angle_pdf == CollisionAnglePdf::LandingPosition ? random_bed_place(engine) : BedPlace{};
+  // On top of sphere 0: a takeoff from a pocket could point into a taller neighbour.
   const std::uint64_t key = draw_bed_key(bed.geometry, engine);
-  const BedSphere pocket =
-      pocket_centre(random_bed_sphere(bed.geometry, key, 0), random_bed_sphere(bed.geometry, key, 1));
-  return {pocket.y, -pocket.x, key};
+  const BedSphere crest = random_bed_sphere(bed.geometry, key, 0);
+  return {crest.y + 1.0, -crest.x, key};
 }
 
 namespace detail {
@@ -124,21 +130,25 @@ Hop GrainWalk::land(const Flight& flight) {
       takeoff_angle_ && flight.takeoff_velocity == v_ ? *takeoff_angle_ : takeoff_angle(flight.takeoff_velocity);
   takeoff_angle_.reset();
   if (hop.flight.status == FlightStatus::Landed) {
+    const bool periodic = scene_.bed.law.geometry.periodic();
     hop.rebound = splash_landed(hop.flight);
     const PocketBed* bed = entrainment_.pockets();
+    // The pocket downstream of the struck sphere (random bed).
+    const PocketSite site{hop.flight.end.key, hop.flight.struck_sphere + 1};
     const std::optional<ArcState> settled =
-        bed ? bed->settles(hop.rebound.velocity, hop.rebound.continues, engine_) : std::nullopt;
+        bed ? bed->settles(hop.rebound.velocity, hop.rebound.continues, site, engine_) : std::nullopt;
     const bool continues = bed ? !settled : hop.rebound.continues;
     start_ = continues ? StartKind::Rebound : StartKind::Entrainment;
-    // A rebound that the pocket keeps (moment-balance) starts from the deposit's plane.
-    if (continues != hop.rebound.continues) place_ = BedPlace{0.5, hop.flight.end.phase, hop.flight.end.key};
+    // A rebound that the pocket keeps (moment-balance) starts from the deposit's plane on the regular bed.
+    if (continues != hop.rebound.continues && periodic)
+      place_ = BedPlace{0.5, hop.flight.end.phase, hop.flight.end.key};
     if (continues) {
       v_ = hop.rebound.velocity;
       takeoff_angle_ = hop.rebound.takeoff_angle;
     } else {
       hop.outcome = Outcome::Deposition;
       if (scene_.bed.on_failure == FailurePolicy::Reentrain && i_ < hops_)
-        v_ = bed ? roll(hop, *bed, *settled, fluid_, engine_) : rest(hop, entrainment_, fluid_, engine_);
+        v_ = bed ? roll(hop, *bed, *settled, fluid_, engine_, hop.flight.end, place_, periodic) : rest(hop, entrainment_, fluid_, engine_);
       ended_ = !hop.reentrained;
     }
   }

@@ -9,7 +9,7 @@
 namespace saltation::detail {
 
 // The place of a grain's first takeoff: a landing-position grain over a random phase of the regular row; on the
-// random bed, in the pocket between its spheres 0 and 1 of a bed drawn for the grain.
+// random bed, on top of sphere 0 of a bed drawn for the grain.
 BedPlace initial_place(const BedLaw& bed, Engine& engine);
 
 // One grain's walk over its hops, taken apart so that the engine's lanes can fly them (schedule.cpp): the next

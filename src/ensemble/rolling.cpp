@@ -8,6 +8,7 @@
 #include "saltation/core/constants.hpp"
 #include "saltation/flight/forces.hpp"
 #include "saltation/physics/drag.hpp"
+#include "saltation/physics/bed_row.hpp"
 #include "saltation/physics/pocket.hpp"
 
 namespace saltation {
@@ -19,10 +20,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Vec2 tangent(double beta) { return {std::cos(beta), std::sin(beta)}; }
 Vec2 normal(double beta) { return {-std::sin(beta), std::cos(beta)}; }
-double centre_height(double beta) { return std::cos(beta) - 0.5; }
+double centre_height(const ArcState& s) { return s.base + std::cos(s.beta) - 0.5; }
 // The height the fluctuations are seen at: the centre, but not below the crest (the centre of a grain in a deep
 // pocket is below the log law's zero plane, where T_L and the sampling interval vanish).
-double fluid_height(double beta) { return std::max(centre_height(beta), 0.0); }
+double fluid_height(const ArcState& s) { return std::max(centre_height(s), 0.0); }
 // The fluid seen at a fixed height y (a grain at rest), sampled every T_L(y) / 2 by the exact update `advance`,
 // with fluctuation's profiles computed once (the same bits as fluctuation(t, s, y)).
 struct FixedPoint {
@@ -37,7 +38,7 @@ struct FixedPoint {
 }  // namespace
 
 PocketBed::PocketBed(const Scene& s, const OpenChannelTurbulence* turbulence)
-    : drag_(s.forces.drag), bed_law_(s.bed.law), pocket_(s.bed.pocket) {
+    : drag_(s.forces.drag), bed_law_(s.bed.law), pocket_(s.bed.pocket), geometry_(s.bed.law.geometry) {
   const double u_star = s.flow.shear_velocity, D = s.sediment.diameter, rho_s = s.sediment.density / s.fluid.density;
   const double cm = s.forces.added_mass_coefficient;
   if (turbulence) turbulence_ = *turbulence;
@@ -100,7 +101,7 @@ double PocketBed::calibrated_exposure(const Scene& s) const {
 }
 
 double PocketBed::energy(const ArcState& st) const {
-  return 0.5 * rolling_mass_ * st.speed * st.speed + weight_ * centre_height(st.beta);
+  return 0.5 * rolling_mass_ * st.speed * st.speed + weight_ * centre_height(st);
 }
 
 // One bed phase, step by step: the fluid's samples (turbulent flows) or steps of kStep (mean flow).
@@ -119,7 +120,7 @@ struct PocketBed::Motion {
   FluidSample sample(double at) const { return bed.turbulence_ ? fluid.at(at) : FluidSample{}; }
   // The normal reaction and the tangential acceleration on the arc now, for the fluid sample s.
   void forces(const FluidSample& s, double& reaction, double& accel) const {
-    const Vec2 f = bed.force(centre_height(st.beta), st.speed * tangent(st.beta), s);
+    const Vec2 f = bed.force(centre_height(st), st.speed * tangent(st.beta), s);
     reaction = -bed.free_mass_ * st.speed * st.speed - f.dot(normal(st.beta));
     const double ft = f.dot(tangent(st.beta)), resist = bed.friction_ * std::max(reaction, 0.0);
     if (st.speed != 0.0) accel = (ft - std::copysign(resist, st.speed)) / bed.rolling_mass_;
@@ -146,7 +147,7 @@ struct PocketBed::Motion {
     end_motion();
     if (bed.turbulence_) {
       fluid.shift(t);
-      if (fluid.t_to <= 0.0) fluid.next(*bed.turbulence_, fluid_height(st.beta), engine);
+      if (fluid.t_to <= 0.0) fluid.next(*bed.turbulence_, fluid_height(st), engine);
     }
   }
   void start_moving() {
@@ -168,10 +169,13 @@ bool PocketBed::Motion::cross() {
     rest_start = kNaN;
   }
   const double phi = draw_pivot_angle(bed.pocket_, engine);
-  const double v = std::sqrt(st.speed * st.speed + 2.0 * bed.weight_ / bed.rolling_mass_ * pocket_rim_height(phi));
+  const double base = bed.pivot_base(st.key, st.sphere + 1);
+  // The descent from the top of this pivot grain to the next pocket (none when the next grain stands higher).
+  const double drop = std::max(st.base + 1.0 - base - std::cos(phi), 0.0);
+  const double v = std::sqrt(st.speed * st.speed + 2.0 * bed.weight_ / bed.rolling_mass_ * drop);
   const double vt = std::max(v * std::cos(2.0 * phi), 0.0), vn = v * std::sin(2.0 * phi);
   const double e = impact_restitution(bed.bed_law_, vn * bed.velocity_scale_);
-  st = {phi, phi, vt};
+  st = {phi, phi, vt, base, st.sphere + 1, st.key};
   const Vec2 rebound = vt * tangent(phi) + e * vn * normal(phi);
   if (bed.clears(rebound.y() * bed.velocity_scale_, pocket_rim_height(phi))) {
     lift_off(rebound);
@@ -198,7 +202,7 @@ bool PocketBed::Motion::step(double dt) {
     st.beta = st.pivot;
     if (st.speed < 0.0 || accel <= 0.0) come_to_rest();
   }
-  if (st.beta <= 0.0) return cross();
+  if (st.beta <= 0.0 || bed.meets_next(st)) return cross();
   if (st.speed == 0.0 && accel == 0.0) come_to_rest();
   return false;
 }
@@ -217,14 +221,14 @@ double PocketBed::Motion::rest_accel(const Profiles& p, const Vec2& u_prime) con
 // the mean flow, which never changes). The fluid at rest is sampled every T_L / 2 (FixedPoint): a shorter gust
 // cannot lift the centre over the pivot.
 bool PocketBed::Motion::rest() {
-  const double y = centre_height(st.beta);
+  const double y = centre_height(st);
   const Profiles p = bed.profiles(y);
   if (!bed.turbulence_) {
     if (rest_accel(p, Vec2(0.0, 0.0)) != 0.0) return start_moving(), false;
     out.rest_time += bed.max_rest_ * bed.time_scale_;
     return true;
   }
-  const double yf = fluid_height(st.beta);
+  const double yf = fluid_height(st);
   const FixedPoint point(*bed.turbulence_, yf);
   if (rest_accel(p, fluctuation(*bed.turbulence_, fluid.at(t), yf)) != 0.0) return start_moving(), false;
   for (;;) {
@@ -245,7 +249,7 @@ bool PocketBed::Motion::run() {
   for (;;) {
     const double t_end = bed.turbulence_ ? fluid.t_to : t + kStep;
     if (t >= t_end) {
-      fluid.next(*bed.turbulence_, fluid_height(st.beta), engine);
+      fluid.next(*bed.turbulence_, fluid_height(st), engine);
       continue;
     }
     if (!moving) {
@@ -279,10 +283,34 @@ BedPhase PocketBed::run(ArcState state, FluidPath& fluid, Engine& engine) const 
   return std::move(m.out);
 }
 
-std::optional<ArcState> PocketBed::settles(const Vec2& rebound, bool continues, Engine& engine) const {
+std::optional<ArcState> PocketBed::settles(const Vec2& rebound, bool continues, const PocketSite& site,
+                                           Engine& engine) const {
   const double phi = draw_pivot_angle(pocket_, engine);
   if (continues && clears(rebound.y(), pocket_rim_height(phi))) return std::nullopt;
-  return ArcState{phi, phi, std::max(rebound.dot(tangent(phi)) / velocity_scale_, 0.0)};
+  return ArcState{phi, phi, std::max(rebound.dot(tangent(phi)) / velocity_scale_, 0.0),
+                  pivot_base(site.key, site.sphere), site.sphere, site.key};
+}
+
+double PocketBed::pivot_base(std::uint64_t key, std::int64_t sphere) const {
+  return geometry_.periodic() ? 0.0 : random_bed_sphere(geometry_, key, sphere).y + 0.5;
+}
+
+bool PocketBed::meets_next(const ArcState& s) const {
+  if (geometry_.periodic()) return false;
+  const BedSphere next = random_bed_sphere(geometry_, s.key, s.sphere + 1);
+  const BedSphere pivot = random_bed_sphere(geometry_, s.key, s.sphere);
+  const double dx = pivot.x - std::sin(s.beta) - next.x, dy = s.base - 0.5 + std::cos(s.beta) - next.y;
+  return dx * dx + dy * dy < 1.0;
+}
+
+Vec2 PocketBed::centre(const ArcState& s) const {
+  const double x = geometry_.periodic() ? 0.0 : random_bed_sphere(geometry_, s.key, s.sphere).x;
+  Vec2 c(x - std::sin(s.beta), s.base - 0.5 + std::cos(s.beta));
+  if (geometry_.periodic()) return c;
+  const BedSphere up = random_bed_sphere(geometry_, s.key, s.sphere - 1);
+  const double dx = c.x() - up.x;
+  if (std::abs(dx) < 1.0) c.y() = std::max(c.y(), up.y + std::sqrt(1.0 - dx * dx));
+  return c;
 }
 
 }  // namespace saltation

@@ -104,9 +104,9 @@ TEST_CASE("deposition: a rebound that cannot clear the next pocket's rim settles
   Engine engine = make_stream(4, 0);
   const double u = scene.flow.shear_velocity;
   for (int i = 0; i < 100; ++i) {
-    CHECK(bed.settles(Vec2(3.0 * u, 0.05 * u), true, engine));  // rises < 0.001 D: below every rim (>= 0.015 D)
-    CHECK_FALSE(bed.settles(Vec2(3.0 * u, 20.0 * u), true, engine));  // rises > 30 D
-    const auto s = bed.settles(Vec2(3.0 * u, 20.0 * u), false, engine);  // a rebound that does not continue
+    CHECK(bed.settles(Vec2(3.0 * u, 0.05 * u), true, {}, engine));  // rises < 0.001 D: below every rim (>= 0.015 D)
+    CHECK_FALSE(bed.settles(Vec2(3.0 * u, 20.0 * u), true, {}, engine));  // rises > 30 D
+    const auto s = bed.settles(Vec2(3.0 * u, 20.0 * u), false, {}, engine);  // a rebound that does not continue
     REQUIRE(s);
     CHECK(s->beta == s->pivot);
     CHECK(s->speed >= 0.0);
@@ -160,4 +160,42 @@ TEST_CASE("moment balance in the ensemble: rolling steps and time shares, every 
   CHECK(r.rolling.share_rolling > 0.0);
   CHECK(r.rolling.moving_velocity.value > 0.0);
   CHECK(r.rolling.moving_velocity.value < r.velocity_flux.value);  // rolling is slower than flight
+}
+
+TEST_CASE("pockets on the random bed: the pivot is a bed sphere, lift-offs start outside the row", "[rolling]") {
+  const Scene scene = scene_of("default.toml", {"bed.geometry=random", "flow.transport_stage=4"});
+  const SaltationModel model(scene);
+  const PocketBed bed(scene, model.turbulence());
+  const BedGeometry& g = scene.bed.law.geometry;
+  int lifted = 0;
+  for (int i = 0; i < 200; ++i) {
+    Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
+    FluidPath fluid = model.start_fluid(engine);
+    const PocketSite site{draw_bed_key(g, engine), 1};
+    const auto state = bed.settles(Vec2(0.0, 0.0), false, site, engine);
+    REQUIRE(state);
+    CHECK(state->base == Approx(random_bed_sphere(g, site.key, 1).y + 0.5));
+    const BedPhase phase = bed.run(*state, fluid, engine);
+    if (!phase.lifted_off) continue;
+    ++lifted;
+    // The lift-off centre: on or outside the contact circle of every sphere near it (a start inside one would
+    // land at once), and over the pivot the grain rolled to.
+    const Vec2 c = bed.centre(phase.end);
+    for (std::int64_t k = phase.end.sphere - 2; k <= phase.end.sphere + 2; ++k) {
+      const BedSphere s = random_bed_sphere(g, site.key, k);
+      CHECK(std::hypot(c.x() - s.x, c.y() - s.y) >= 1.0 - 1e-9);
+    }
+    CHECK(phase.end.sphere >= 1);
+    CHECK(phase.end.base == Approx(random_bed_sphere(g, site.key, phase.end.sphere).y + 0.5));
+  }
+  CHECK(lifted > 20);
+}
+
+TEST_CASE("moment-balance on the random bed: flights start off the bed", "[rolling]") {
+  const Scene scene = scene_of("default.toml", {"bed.geometry=random", "ensemble.grains=100", "ensemble.hops=10"});
+  const EnsembleResult r = run_ensemble(scene, {});
+  const auto count = [&](Outcome o) { return r.outcomes[static_cast<int>(o)]; };
+  INFO("no_takeoff " << count(Outcome::NoTakeoff) << " of " << r.hops_flown);
+  CHECK(count(Outcome::NoTakeoff) * 100 <= r.hops_flown);  // at most 1 % never leave the bed
+  CHECK(count(Outcome::Deposition) > 0);
 }

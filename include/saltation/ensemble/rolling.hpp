@@ -26,11 +26,21 @@
 
 namespace saltation {
 
-// The state on the arc, in the units above.
+// The state on the arc, in the units above. On the random bed the pivot grain is bed sphere `sphere` of the bed
+// `key` (bed_row.hpp) and its centre is `base` D above the regular row's (-1/2); on the regular bed base = 0.
 struct ArcState {
-  double pivot;       // phi of the pocket, radians
-  double beta;        // in [0, phi]
+  double pivot;        // phi of the pocket, radians
+  double beta;         // in [0, phi]
   double speed = 0.0;  // along the arc, >= 0 downstream
+  double base = 0.0;
+  std::int64_t sphere = 0;
+  std::uint64_t key = 0;
+};
+
+// Where the pocket a landing grain settles in lies: on the random bed, its pivot grain (sphere `sphere` of `key`).
+struct PocketSite {
+  std::uint64_t key = 0;
+  std::int64_t sphere = 0;
 };
 
 // A continuous motion on the bed, between a rest or landing and a rest or lift-off.
@@ -55,8 +65,16 @@ class PocketBed {
 
   // A grain that landed with rebound velocity `rebound` (m/s, of the splash): draws the next pocket's pivot angle.
   // nullopt when the rebound continues (`continues`) and clears that pocket's rim (the grain saltates on); else
-  // the grain's state in that pocket, at the rebound velocity's component along its arc.
-  std::optional<ArcState> settles(const Vec2& rebound, bool continues, Engine& engine) const;
+  // the grain's state in that pocket (pivot grain at `site` on the random bed), at the rebound velocity's
+  // component along its arc.
+  std::optional<ArcState> settles(const Vec2& rebound, bool continues, const PocketSite& site, Engine& engine) const;
+  // The centre of a grain on the arc `s`, unit D, in the frame of bed_row.hpp's spheres (random bed) or of a pivot
+  // at (0, -1/2): over the pivot, and out of the upstream grain's contact circle (a pocket deeper than the row's
+  // own stands for the bed's grains beside the row, which the 2-D row does not hold).
+  Vec2 centre(const ArcState& s) const;
+  // Whether the grain on the arc `s` touches the next bed grain before the top of its pivot (random bed): it then
+  // goes on into the next pocket.
+  bool meets_next(const ArcState& s) const;
   // The bed phase from `state`; times from 0 within `fluid`'s current interval (the landing), left re-based on
   // the lift-off.
   BedPhase run(ArcState state, FluidPath& fluid, Engine& engine) const;
@@ -84,6 +102,9 @@ class PocketBed {
   double mean_velocity(double y) const;
   double calibrated_exposure(const Scene& scene) const;
 
+  // The height of bed sphere `sphere`'s centre above the regular row's, D: 0 on the regular bed.
+  double pivot_base(std::uint64_t key, std::int64_t sphere) const;
+
   std::optional<OpenChannelTurbulence> turbulence_;
   std::optional<LogLawFlow> log_law_;
   double uniform_velocity_ = 0.0;  // the uniform profile's (no log law)
@@ -91,6 +112,7 @@ class PocketBed {
   double reynolds_, lift_, weight_, free_mass_, rolling_mass_, friction_, exposure_ = 1.0;
   BedLaw bed_law_;
   PocketLaw pocket_;
+  BedGeometry geometry_;
   double max_rest_, velocity_scale_, time_scale_, free_gravity_si_;
 };
 
