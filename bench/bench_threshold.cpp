@@ -1,6 +1,6 @@
 // The threshold of motion of bed.entrainment = moment-balance (not a test; docs/model.md "Pockets and rolling"):
-// for each transport stage, the fraction of grains at rest in a pocket (pivot angle drawn) that leave it, over its
-// pivot or lifting off, within bed.max_rest_time_D_ustar.
+// for each transport stage, the fraction of grains at rest in a pocket of the scene's bed (pivot angle drawn) that
+// leave it, over its pivot or lifting off, within bed.max_rest_time_D_ustar.
 //   bench_threshold SCENE GRAINS STAGE... [--set key=value ...]
 // prints one line per stage: stage, fraction that left, its binomial standard error, the mean time to leave (D/u*).
 // Grain i uses the stream make_stream(ensemble.seed, i) of run_ensemble; the result is the same at any thread count.
@@ -13,6 +13,7 @@
 #include "saltation/config/scene.hpp"
 #include "saltation/ensemble/rolling.hpp"
 #include "saltation/flight/model.hpp"
+#include "saltation/physics/bed_row.hpp"
 #include "saltation/physics/pocket.hpp"
 
 using namespace saltation;
@@ -33,8 +34,9 @@ Left leave_fraction(const Scene& scene, std::uint64_t grains) {
   for (std::uint64_t i = 0; i < grains; ++i) {
     Engine engine = make_stream(scene.ensemble.seed, i);
     FluidPath fluid = model.start_fluid(engine);
-    const double phi = draw_pivot_angle(scene.bed.pocket, engine);
-    const BedPhase phase = bed.run(ArcState{phi, phi, 0.0}, fluid, engine);
+    // A pocket of the scene's bed: on the random bed, over sphere 1 of a bed drawn for the grain.
+    const PocketSite site{draw_bed_key(scene.bed.law.geometry, engine), 1};
+    const BedPhase phase = bed.run(*bed.settles(Vec2(0.0, 0.0), false, site, engine), fluid, engine);
     if (!phase.steps.empty() || phase.lifted_off) {
       ++left;
       time += phase.rest_time * per_D_ustar;

@@ -9,6 +9,7 @@
 #include "saltation/ensemble/ensemble.hpp"
 #include "saltation/ensemble/rolling.hpp"
 #include "saltation/flight/model.hpp"
+#include "saltation/physics/bed_row.hpp"
 #include "saltation/physics/pocket.hpp"
 
 using namespace saltation;
@@ -32,8 +33,9 @@ int leaving(const Scene& scene, int grains) {
   for (int i = 0; i < grains; ++i) {
     Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
     FluidPath fluid = model.start_fluid(engine);
-    const double phi = draw_pivot_angle(scene.bed.pocket, engine);
-    const BedPhase phase = bed.run(ArcState{phi, phi, 0.0}, fluid, engine);
+    // A pocket of the scene's bed: on the random bed, over sphere 1 of a bed drawn for the grain.
+    const PocketSite site{draw_bed_key(scene.bed.law.geometry, engine), 1};
+    const BedPhase phase = bed.run(*bed.settles(Vec2(0.0, 0.0), false, site, engine), fluid, engine);
     left += !phase.steps.empty() || phase.lifted_off;
   }
   return left;
