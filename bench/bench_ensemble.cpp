@@ -4,7 +4,8 @@
 // First the engine at widths 1 (scalar), 4 (AVX2) and the widest (integrator.lanes = 1, 4, 0; docs/performance.md
 // "Lane widths"): hops per CPU-second, CPU ns per right-hand-side
 // evaluation per grain (the whole run's CPU time over its evaluations), evaluations per hop, the speed over width 1
-// in the same run (blind to the machine's drift), efficiency at 2 threads; then the variants table, whose term
+// in the same run (blind to the machine's drift), efficiency at 2 threads, and the random bed's hops/s over the
+// default scene's at the widest lanes (measured next to each other); then the variants table, whose term
 // sets outside the compiled ones run on the runtime-composed right-hand side (the engine column says so). Each
 // measurement is the best of 3 runs, the 1- and 2-thread runs alternating (the machine's speed drifts); grains are scaled per
 // variant so that one run takes about T seconds.
@@ -67,6 +68,7 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
     const char* name;
     std::vector<std::string> overrides;
   };
+  const std::vector<std::string> random_bed = {"bed.geometry=random"};
   const std::vector<Case> cases = {
       {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}},
       {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4", "integrator.atol=1e-7"}},
@@ -74,12 +76,14 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}},
       {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4", "integrator.atol=1e-7"}},
       {"turbulent (default), default rtol", {}},
+      {"random bed (bed.geometry = random)", random_bed},
       {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}},
       {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}},
   };
   std::printf("lane widths; hops/s and ns/eval per CPU-second of one thread\n");
   std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
               "x width1", "effic.", "cpu-eff.");
+  double regular_widest = 0.0, random_widest = 0.0;  // the default scene's and the random bed's, widest lanes
   for (const Case& c : cases) {
     double scalar = 0.0;  // the case's width 1: the ratio to it is blind to the machine's drift
     for (const int lanes : {1, 4, 0}) {
@@ -89,6 +93,8 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       size_to(scene, seconds);
       const auto [one, two] = measure(scene);
       if (lanes == 1) scalar = one.hops_per_cpu_second;
+      if (lanes == 0 && c.overrides.empty()) regular_widest = one.hops_per_cpu_second;
+      if (lanes == 0 && c.overrides == random_bed) random_widest = one.hops_per_cpu_second;
       std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f\n", c.name, one.engine.c_str(),
                   one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
                   one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second),
@@ -96,7 +102,8 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       std::fflush(stdout);
     }
   }
-  std::printf("parallel efficiency target: effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n\n");
+  std::printf("parallel efficiency target: effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n");
+  std::printf("random bed over the regular row, widest lanes, 1 thread: %.3f\n\n", random_widest / regular_widest);
 }
 }  // namespace
 

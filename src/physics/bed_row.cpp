@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <boost/math/special_functions/erf.hpp>
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "saltation/core/constants.hpp"
@@ -20,21 +19,16 @@ std::uint64_t mix(std::uint64_t z) {
 }
 // A uniform deviate in (0, 1) from 53 bits of h.
 double open_unit(std::uint64_t h) { return (static_cast<double>(h >> 11) + 0.5) * 0x1.0p-53; }
-// erf_inv in double, not promoted to long double (Boost's default: 3x the cost for digits the bed does not need).
-using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+// The normal's probability within kElevationTruncation deviations of its mean.
+const double kTruncatedMass = std::erf(kElevationTruncation / std::sqrt(2.0));
 }  // namespace
 
 BedSphere random_bed_sphere(const BedGeometry& g, std::uint64_t key, std::int64_t k) {
-  std::uint64_t h = mix(key ^ mix(static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL));
+  const std::uint64_t h = mix(key ^ mix(static_cast<std::uint64_t>(k) * 0x9e3779b97f4a7c15ULL));
   const double xi = g.spacing_jitter * (2.0 * open_unit(h) - 1.0);
-  double z = 0.0;
-  if (g.elevation_sd > 0.0) {
-    do {  // the normal truncated at kElevationTruncation by redrawing (deterministic: the next hash)
-      h = mix(h + 0x9e3779b97f4a7c15ULL);
-      z = std::sqrt(2.0) * boost::math::erf_inv(2.0 * open_unit(h) - 1.0, DoublePolicy{});
-    } while (std::abs(z) > kElevationTruncation);
-  }
-  return {static_cast<double>(k) + xi, -0.5 + g.elevation_sd * z};
+  // The truncated normal by inversion: the quantile of a uniform deviate over the mass within the truncation.
+  const double q = (open_unit(mix(h + 0x9e3779b97f4a7c15ULL)) - 0.5) * kTruncatedMass;
+  return {static_cast<double>(k) + xi, -0.5 + g.elevation_sd * centred_normal_quantile(q)};
 }
 
 double bed_contact_top(const BedGeometry& g) {

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -31,6 +32,11 @@ struct LinePath {
     }
   }
   Vec2 at(double t) const { return p + t * d; }
+  // No step: its ends never match a time asked for, so value_at takes every value from dense().
+  double previous_time() const { return std::numeric_limits<double>::quiet_NaN(); }
+  double current_time() const { return std::numeric_limits<double>::quiet_NaN(); }
+  std::array<double, 4> state() const { return {}; }
+  std::array<double, 4> previous_state() const { return {}; }
 };
 
 // Distance from q to the nearest bed sphere centre (phase + k, -1/2), by brute force over k.

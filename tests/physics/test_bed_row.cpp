@@ -2,6 +2,7 @@
 // sphere, against the regular row's closed forms (bed.hpp) as the limit of no randomness.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -67,7 +68,8 @@ TEST_CASE("bed row: random spheres are reproducible, bounded and of the asked sp
   const BedGeometry g = random_bed(0.2, 0.1);
   CHECK(random_bed_sphere(g, 42, 7).y == random_bed_sphere(g, 42, 7).y);
   CHECK(random_bed_sphere(g, 42, 7).y != random_bed_sphere(g, 43, 7).y);
-  double sum = 0.0, sum2 = 0.0;
+  double sum = 0.0, sum2 = 0.0, largest = 0.0;
+  int within_one = 0;
   const int n = 40000;
   for (int k = -n / 2; k < n / 2; ++k) {
     const BedSphere s = random_bed_sphere(g, 42, k);
@@ -75,11 +77,17 @@ TEST_CASE("bed row: random spheres are reproducible, bounded and of the asked sp
     REQUIRE(std::abs(s.y + 0.5) <= kElevationTruncation * 0.2 + 1e-12);
     sum += s.y + 0.5;
     sum2 += (s.y + 0.5) * (s.y + 0.5);
+    largest = std::max(largest, std::abs(s.y + 0.5) / 0.2);
+    within_one += std::abs(s.y + 0.5) < 0.2;
   }
   const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
   CHECK(std::abs(mean) < 4.0 * 0.2 / std::sqrt(n));
-  // The normal truncated at 3 sigma has deviation 0.9866 sigma.
+  // The normal truncated at 3 sigma has deviation 0.9866 sigma and erf(1/sqrt 2) / erf(3/sqrt 2) of its mass
+  // within 1 sigma; about 40 of the spheres lie beyond 2.9 sigma.
   CHECK(sd == Approx(0.2 * 0.98658).epsilon(0.02));
+  const double p1 = std::erf(1.0 / std::sqrt(2.0)) / std::erf(3.0 / std::sqrt(2.0));
+  CHECK(std::abs(static_cast<double>(within_one) / n - p1) < 4.0 * std::sqrt(p1 * (1.0 - p1) / n));
+  CHECK(largest > 2.9);
   CHECK(bed_contact_top(g) == Approx(0.5 + 3.0 * 0.2));
 }
 
@@ -99,4 +107,14 @@ TEST_CASE("bed row: the random bed's level tends to the regular row's without ra
   CHECK(mean_bed_level(random_bed(0.0, 0.0)) == Approx(pi / 8 - 0.5).margin(1e-4));
   // Spacing alone opens gaps, bridged at the centres' height: the level falls below the regular row's.
   CHECK(mean_bed_level(random_bed(0.0, 0.1)) < mean_bed_level(BedGeometry{}) - 1e-3);
+}
+
+TEST_CASE("bed row: the sphere cache returns the bed's spheres whatever the order of asking", "[bed]") {
+  const BedGeometry g = random_bed(0.2, 0.1);
+  const BedSphereCache cache(g, 42);
+  for (const std::int64_t k : {3, 19, 3, -13, 4, 20, -1, 15, -1, 3, -29}) {  // 3, 19, -13 and -29 share a slot
+    const BedSphere s = cache(k), t = random_bed_sphere(g, 42, k);
+    CHECK(s.x == t.x);
+    CHECK(s.y == t.y);
+  }
 }

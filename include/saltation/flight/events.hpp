@@ -204,14 +204,17 @@ class BedContactEvent {
  public:
   BedContactEvent() = default;
   explicit BedContactEvent(const BedPlace& start, const BedGeometry& bed = BedGeometry{})
-      : start_(start), bed_(bed), top_(bed_contact_top(bed)),
+      : start_(start), bed_(bed), spheres_(bed, start.key), top_(bed_contact_top(bed)),
         lowest_(kPocket - (bed.periodic() ? 0.0 : kElevationTruncation * bed.elevation_sd)) {}
   double start_height() const { return start_.y; }
 
   template <class Stepper>
   [[gnu::always_inline]] ImpactEvent locate_in(const Stepper& st, double t0, double te) {
     const auto gap_at = [&](double t) { return gap(st.dense(t, 0), st.dense(t, 1)); };
-    const auto speed = [&](double t) { return std::hypot(st.dense(t, 2), st.dense(t, 3)); };
+    const auto speed = [&](double t) {
+      const double u = value_at(st, t, 2), v = value_at(st, t, 3);
+      return std::sqrt(u * u + v * v);
+    };
     if (above_bed(st, t0, te)) {
       cleared_ = true;
       return {false, te};
@@ -259,18 +262,18 @@ class BedContactEvent {
   static constexpr double kSamples = 16.0;
   static constexpr double kChord = 0.02;
   static constexpr double kPocket = 0.36602540378443865;
-  static constexpr int kWindow = 8;
+  static constexpr int kWindow = 8;  // the most spheres local_top takes the top of
 
   // Whether the path over [t0, te] stays above every contact circle: its ends above the highest one (near them, on
   // the random bed, when x moves one way) and no lowest point between (v_y not - then +).
   template <class Stepper>
   bool above_bed(const Stepper& st, double t0, double te) const {
-    const double y0 = st.dense(t0, 1), y1 = st.dense(te, 1);
-    if (st.dense(t0, 3) < 0.0 && st.dense(te, 3) > 0.0) return false;
+    if (value_at(st, t0, 3) < 0.0 && value_at(st, te, 3) > 0.0) return false;
+    const double y0 = value_at(st, t0, 1), y1 = value_at(st, te, 1);
     if (y0 > top_ && y1 > top_) return true;
     if (bed_.periodic()) return false;
-    const double x0 = st.dense(t0, 0), x1 = st.dense(te, 0);
-    if ((st.dense(t0, 2) > 0.0) != (st.dense(te, 2) > 0.0)) return false;
+    if ((value_at(st, t0, 2) > 0.0) != (value_at(st, te, 2) > 0.0)) return false;
+    const double x0 = value_at(st, t0, 0), x1 = value_at(st, te, 0);
     const double local = local_top(std::min(x0, x1) - 1.0, std::max(x0, x1) + 1.0);
     return y0 > local && y1 > local;
   }
@@ -308,22 +311,17 @@ class BedContactEvent {
     return best;
   }
   static std::int64_t index_floor(double x) { return static_cast<std::int64_t>(std::floor(x)); }
-  // Sphere k in the flight frame, from a window of kWindow spheres drawn as the grain moves along.
+  // Sphere k in the flight frame.
   BedSphere sphere(std::int64_t k) const {
-    if (k < window_k0_ || k >= window_k0_ + kWindow) {
-      window_k0_ = k - 2;
-      for (int i = 0; i < kWindow; ++i) window_[i] = random_bed_sphere(bed_, start_.key, window_k0_ + i);
-    }
-    const BedSphere& s = window_[static_cast<std::size_t>(k - window_k0_)];
+    const BedSphere& s = spheres_(k);
     return {s.x + start_.phase, s.y};
   }
 
   BedPlace start_;
   BedGeometry bed_;
+  BedSphereCache spheres_;
   double top_ = 0.5, lowest_ = kPocket;
   bool cleared_ = false;  // the gap has been positive: the grain is off the bed
-  mutable std::int64_t window_k0_ = std::numeric_limits<std::int64_t>::min() / 2;
-  mutable std::array<BedSphere, kWindow> window_{};
 };
 
 // Event: the stochastic grain-collision clock, Poisson arrivals of rate 1 / t_mft (never when off).

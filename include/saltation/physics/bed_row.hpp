@@ -2,11 +2,14 @@
 // The bed under a grain (docs/model.md "Bed geometry"), in the flight frame, unit D, mean crest at y = 0:
 //   regular: touching spheres, centres (phase + k, -1/2) (the paper's bed, section 4.1);
 //   random:  centres (phase + k + xi_k, -1/2 + z_k), xi_k uniform on [-j, j] (bed.spacing_jitter_D), z_k normal of
-//            deviation sigma_b (bed.elevation_sd_D) truncated at 3 sigma_b, independent from sphere to sphere.
+//            deviation sigma_b (bed.elevation_sd_D) truncated at 3 sigma_b (by inversion), independent from sphere
+//            to sphere.
 // A random bed's spheres come from a counter-based hash of the grain's bed key and k, so any sphere is found from x
 // alone and the bed is the same whichever lane or thread flies the grain.
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <limits>
 
 #include "saltation/numerics/random.hpp"
 
@@ -30,6 +33,35 @@ struct BedSphere {
 
 // Sphere k of the random bed `key`, without the phase: (k + xi_k, -1/2 + z_k).
 BedSphere random_bed_sphere(const BedGeometry& g, std::uint64_t key, std::int64_t k);
+
+// The spheres of one random bed, each drawn when first asked for and kept while no other index of its slot
+// (k mod kSlots) is asked for: the contact search and the splash ask for the same few spheres many times.
+class BedSphereCache {
+ public:
+  BedSphereCache() = default;
+  BedSphereCache(const BedGeometry& g, std::uint64_t key) : geometry_(g), key_(key) {}
+  const BedSphere& operator()(std::int64_t k) const {
+    const std::size_t slot = static_cast<std::size_t>(k) & (kSlots - 1);
+    if (index_[slot] != k) {
+      index_[slot] = k;
+      sphere_[slot] = random_bed_sphere(geometry_, key_, k);
+    }
+    return sphere_[slot];
+  }
+
+ private:
+  static constexpr std::size_t kSlots = 16;
+  static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::min();  // no sphere's index
+  BedGeometry geometry_{};
+  std::uint64_t key_ = 0;
+  mutable std::array<std::int64_t, kSlots> index_ = filled(kNone);
+  mutable std::array<BedSphere, kSlots> sphere_{};
+  static constexpr std::array<std::int64_t, kSlots> filled(std::int64_t v) {
+    std::array<std::int64_t, kSlots> a{};
+    for (auto& x : a) x = v;
+    return a;
+  }
+};
 
 // The highest centre height at which a grain can touch the bed (the top of the highest contact circle): 1/2, or
 // 1/2 + 3 sigma_b on the random bed.
