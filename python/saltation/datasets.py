@@ -10,7 +10,9 @@ import h5py
 import numpy as np
 import xarray as xr
 
-from .analysis.reader import ENSEMBLE_FILETYPE, TRAJECTORY_FILETYPE, SaltationFileError
+from .analysis import sweep
+from .analysis.isolation import read_isolated
+from .analysis.reader import ENSEMBLE_FILETYPE, TRAJECTORY_FILETYPE, SaltationFileError, read_file
 
 __all__ = ["open_file"]
 
@@ -63,10 +65,16 @@ def _trajectory(path: str):
     return [_group(path, "trajectory").rename({"hop": "sample_hop"}), _group(path, "hops")]
 
 
-def open_file(path) -> xr.Dataset:
+def open_file(path, isolate: bool = False, timeout: float = None) -> xr.Dataset:
     """An ensemble or trajectory file as one Dataset (root attributes, /derived as variables), any other file
-    the engine writes (a sweep index, a table) as its root group; loaded into memory, the file closed."""
-    path = str(path)
+    the engine writes (a sweep index, a table) as its root group; loaded into memory, the file closed. An ensemble
+    or trajectory file (and a sweep index) is first checked by the reader (saltation.read_file: its structure, then
+    its data). With `isolate=True` both run in a child process, so that a file on which libhdf5 crashes or hangs
+    raises SaltationFileError (after `timeout` seconds at most, as read_file)."""
+    return read_isolated(_open, path, isolate, timeout)
+
+
+def _open(path: str) -> xr.Dataset:
     try:
         with h5py.File(path, "r") as f:
             filetype = f.attrs.get("filetype")
@@ -74,11 +82,14 @@ def open_file(path) -> xr.Dataset:
     except OSError as e:
         raise SaltationFileError(f"{path}: cannot open as HDF5 ({e})") from e
     filetype = filetype.decode() if isinstance(filetype, bytes) else filetype
+    if filetype == sweep.FILETYPE:
+        sweep.read_index(path)
     if filetype not in (ENSEMBLE_FILETYPE, TRAJECTORY_FILETYPE):
         return _group(path, "/")
     if version[0] < 3:
         raise SaltationFileError(f"{path}: version {list(version)} opens with saltation.read_file, not as a "
                                  "Dataset (version 3.0 and later)")
+    read_file(path)  # the structure and data checks first: a damaged file is one SaltationFileError
     parts = _ensemble(path) if filetype == ENSEMBLE_FILETYPE else _trajectory(path)
     derived = _group(path, "derived")
     ds = xr.merge(parts + [derived], combine_attrs="override")  # each variable keeps its units and long name

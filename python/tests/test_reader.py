@@ -391,10 +391,8 @@ def _bad_message_version(name):
     return lambda raw: (_attribute_message(raw, name), b"\xff")
 
 
-# damage -> the one-line message. Damaged HDF5 metadata can leave libhdf5 unstable for later files in the
-# same process (it crashed pytest), so each case runs the command line in its own process. A bad version
-# byte in the root's hops_per_grain attribute message makes libhdf5 1.10 itself segfault with the root's
-# provenance attributes present: a libhdf5 limit (README "Analysis"), not a case the reader can catch.
+# damage -> the one-line message, each case through the command line in its own process. A bad version
+# byte in the root's hops_per_grain attribute message makes libhdf5 1.10 itself segfault: test_damaged.py.
 DAMAGED_METADATA = {
     "attribute name hops_per_grain": (_rename(b"hops_per_grain"), "has no attribute 'hops_per_grain'"),
     "attribute name program_version": (_rename(b"program_version"), "has no attribute 'program_version'"),

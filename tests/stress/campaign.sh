@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Fault-injection campaign of the CLI, outside ctest (scripts/test.sh --full runs it): signals at random
-# times, SIGKILL and resume of sweeps, a full disk on every output path, and mutated command lines. Each trial
-# checks the exit code, one line on stderr and that no file or temporary is left. Prints the counts.
+# times, SIGKILL and resume of sweeps, a full disk on every output path, mutated command lines, and damaged files
+# through the analysis command line (reader_fuzz.py). Each trial checks the exit code, one line on stderr and that
+# no file or temporary is left. Prints the counts.
 #   bash tests/stress/campaign.sh SALTATION [TRIALS]
 set -uo pipefail
-cli=$(realpath "$1") trials=${2:-10}
-scene=$(realpath "$(dirname "$0")/../../experiments/default.toml")
+cli=$(realpath "$1") trials=${2:-10} here=$(realpath "$(dirname "$0")")
+scene=$here/../../experiments/default.toml
 work=$(mktemp -d) && trap 'rm -rf "$work"' EXIT && cd "$work"
 tiny=(--set ensemble.grains=8 --set ensemble.hops=4 --set ensemble.burn_in=1)
 declare -A count
@@ -80,6 +81,15 @@ for ((k = 0; k < trials * 30; ++k)); do
   [ "$(wc -l <err.txt)" -le 3 ] || bad "argv [${args[*]}]: $(wc -l <err.txt) lines on stderr"
   count[argv]=$((${count[argv]:-0} + 1))
 done
+# 5. Damaged copies of an ensemble file and a sweep index through the analysis command line: exit 0 or 2, one
+#    line, never a signal or a hang (tests/stress/reader_fuzz.py; libhdf5 itself crashes on some of them).
+"$cli" run "$scene" "${tiny[@]}" -q -o fuzz.h5 >/dev/null 2>&1 &&
+  "$cli" sweep "$scene" "${tiny[@]}" -q -o fuzz_sweep --vary flow.transport_stage=2,3 >/dev/null 2>&1 ||
+  bad "reader fuzz: the files to damage were not written"
+mkdir -p reader_fuzz
+PYTHONPATH=$here/../../python /usr/bin/python3 "$here/reader_fuzz.py" fuzz.h5 fuzz_sweep \
+  $((trials * 5)) reader_fuzz || bad "reader fuzz"
+count[reader_fuzz]=$((trials * 5))
 find . -name '*.tmp-*' -delete
 for name in "${!count[@]}"; do echo "$name: ${count[$name]} trials"; done
 echo "failures: $fail"

@@ -9,7 +9,8 @@
 Figures are PNG at 200 dpi; --pdf also writes a PDF next to each.
 
 A file this package cannot read (wrong type, version or structure, damaged) exits with code 2 and a
-one-line message.
+one-line message; each file is read in a child process, so that one on which libhdf5 itself crashes or hangs
+does too (docs/file_format.md, "Reading a damaged file").
 """
 import argparse
 import json
@@ -62,7 +63,7 @@ def trajectory_summary(tr) -> str:
 
 
 def summary(args) -> int:
-    data = read_file(args.file)
+    data = read_file(args.file, args.isolate)
     if not isinstance(data, Ensemble):
         print(trajectory_summary(data))
         return 0
@@ -76,13 +77,13 @@ def summary(args) -> int:
 
 def plot(args) -> int:
     from . import plotting
-    for path in plotting.plot_file(read_file(args.file), args.output, args.pdf):
+    for path in plotting.plot_file(read_file(args.file, args.isolate), args.output, args.pdf):
         print(path)
     return 0
 
 
 def compare(args) -> int:
-    ens = read_ensemble(args.file)
+    ens = read_ensemble(args.file, args.isolate)
     try:
         case = comparison.select(ens, observations.load_all(), args.data)
         reason = comparison.mismatch(ens, case)
@@ -126,11 +127,11 @@ def figures(args) -> int:
 
 def sweep(args) -> int:
     from . import sweep as study
-    index = study.read_index(args.index)
+    index = study.read_index(args.index, args.isolate)
     x = args.x or next(iter(index.keys))
     png = args.output or os.path.join(os.path.dirname(args.index), f"{args.y}_vs_{x}.png")
     try:
-        paths = study.plot(index, x, args.y, png, args.pdf)
+        paths = study.plot(index, x, args.y, png, args.pdf, args.isolate)
     except ValueError as e:  # a key or quantity the index does not have
         print(f"saltation.analysis: sweep: {e}", file=sys.stderr)
         return 2
@@ -183,8 +184,10 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-def main(argv=None) -> int:
+def main(argv=None, isolate: bool = False) -> int:
+    """The command line on argv; with `isolate`, every file is read in a child process (isolation.py)."""
     args = parser().parse_args(argv)
+    args.isolate = isolate
     try:
         return args.func(args)
     except SaltationFileError as e:
@@ -196,7 +199,7 @@ def run() -> int:
     """main() for a shell: a reader that stops early (`| head`) ends the output quietly, as for a C program
     killed by SIGPIPE (exit 141), not with a BrokenPipeError traceback."""
     try:
-        code = main()
+        code = main(isolate=True)
         sys.stdout.flush()
         return code
     except BrokenPipeError:

@@ -1,12 +1,16 @@
 """Reads a file in a forked child process with a timeout (docs/file_format.md, "Reading a damaged file").
 
-libhdf5 1.10 can crash (SIGSEGV, SIGABRT) or loop forever on damaged metadata, inside calls h5py cannot guard. The
-readers of this package run in a child: the parent gets the child's result (pickled through a pipe) or its
-SaltationFileError, and a child that crashes or outlasts the timeout becomes a SaltationFileError naming the file.
-A fork costs a few milliseconds. With other Python threads running, fork is unsafe and the read is in-process.
+libhdf5 1.10 can crash (SIGSEGV, SIGABRT) or loop forever on damaged metadata, inside calls h5py cannot guard. With
+`isolate=True` (the command line's choice) a reader runs in a child: the parent gets the child's result (pickled
+through a pipe) or its SaltationFileError, and a child that crashes or outlasts the timeout becomes a
+SaltationFileError naming the file. The fork and the child's first writes to the parent's memory cost 10-100 ms a
+read (more the larger the calling process), so the API reads in-process unless asked. With other Python threads
+running fork is unsafe and the read is in-process.
 """
 from __future__ import annotations
 
+import faulthandler
+import gc
 import os
 import pickle
 import select
@@ -31,6 +35,8 @@ def default_timeout(path: str) -> float:
 def _child(read, path: str, out: int) -> None:
     """In the child: read(path) or its exception, pickled to `out`; then exit without the parent's cleanup."""
     try:
+        gc.disable()  # a collection would write to every object's page, copying the parent's memory
+        faulthandler.disable()  # a crash here is the parent's one-line error, not a traceback
         os.dup2(os.open(os.devnull, os.O_WRONLY), 2)  # libhdf5's own messages before a crash
         try:
             payload = (True, read(path))
@@ -59,14 +65,14 @@ def _receive(fd: int, timeout: float):
         chunks.append(chunk)
 
 
-def read_isolated(read, path: str, timeout: float = None):
-    """read(path) in a child process: its result, or its exception raised here; SaltationFileError when the
-    child crashes or is still reading after `timeout` seconds (default: default_timeout(path))."""
+def read_isolated(read, path: str, isolate: bool, timeout: float = None):
+    """read(path): with `isolate`, in a child process: its result, or its exception raised here; SaltationFileError
+    when the child crashes or is still reading after `timeout` seconds (default: default_timeout(path))."""
     path = str(path)
+    if not isolate or not hasattr(os, "fork") or threading.active_count() > 1:
+        return read(path)
     if timeout is None:
         timeout = default_timeout(path)
-    if not hasattr(os, "fork") or threading.active_count() > 1:
-        return read(path)
     fd_in, fd_out = os.pipe()
     pid = os.fork()
     if pid == 0:

@@ -5,10 +5,12 @@
     ens.quantities["length"].mean, ens.quantities["length"].counts, ens.outcomes["rebound"]
 
 `read_ensemble` and `read_trajectory` check the file type, the major version and the structure (groups,
-datasets, attributes, dtypes, shapes, counts that add up); anything else, including a file that is not
-HDF5 or is truncated or corrupted, raises SaltationFileError. Extra attributes and groups are ignored;
-the quantities are the groups found under /hops. Versions 1.x (fixed-length byte strings, histograms of
-counts and edges) and 2.x (variable-length UTF-8 strings; each histogram also has `centres` and `bounds`
+datasets, attributes, dtypes, shapes, counts that add up; the shapes and dtypes of a group's columns before any
+of them is read); anything else, including a file that is not HDF5 or is truncated or corrupted, raises
+SaltationFileError. With `isolate=True` (as the command line reads) they read in a child process (isolation.py),
+so that a file on which libhdf5 itself crashes, or is still reading after `timeout` seconds (default:
+isolation.default_timeout), raises SaltationFileError too, at 10-100 ms a file. Extra attributes and groups are ignored; the quantities are the groups found under /hops. Versions 1.x (fixed-length
+byte strings, histograms of counts and edges) and 2.x (variable-length UTF-8 strings; each histogram also has `centres` and `bounds`
 as netCDF dimension scales, with units and long names) are read; the layout is docs/file_format.md.
 From 2.1 on, an ensemble also has `nonfinite` per quantity, /velocity_flux, the joint histograms under
 /joint (`ens.joint["incidence_takeoff"].counts[i, j]`, `.r`) and, after `run --samples N`, the per-hop
@@ -33,14 +35,13 @@ from typing import Dict, List, Optional
 import h5py
 import numpy as np
 
+from .errors import SaltationFileError
+from .isolation import read_isolated
+
 ENSEMBLE_FILETYPE = "saltation-ensemble"
 TRAJECTORY_FILETYPE = "saltation-trajectory"
 SUPPORTED_MAJORS = (1, 2, 3)
 TRAJECTORY_COLUMNS = ("t", "x", "y", "u", "v", "hop")  # the /trajectory datasets every version has
-
-
-class SaltationFileError(ValueError):
-    """The file is not a saltation file this reader understands (wrong type, version or structure)."""
 
 
 @dataclass
@@ -185,13 +186,23 @@ class _Checker:
     def real(self, obj, name: str) -> float:
         return float(self.number(obj, name, "f"))
 
-    def array(self, ds: h5py.Dataset, kinds: str, length: int = None) -> np.ndarray:
+    def vector(self, ds: h5py.Dataset, kinds: str, length: int = None) -> h5py.Dataset:
+        """ds, checked to be 1-D of a dtype kind in `kinds` (and `length` long) from its metadata alone."""
         if ds.ndim != 1 or ds.dtype.kind not in kinds:
             self.fail(f"{ds.name} is {ds.dtype}{list(ds.shape)}, expected a 1-D "
                       f"{ {'u': 'unsigned integer', 'f': 'float'}.get(kinds, 'numeric')} array")
         if length is not None and ds.shape[0] != length:
             self.fail(f"{ds.name} has {ds.shape[0]} values, expected {length}")
-        return ds[()]
+        return ds
+
+    def array(self, ds: h5py.Dataset, kinds: str, length: int = None) -> np.ndarray:
+        return self.vector(ds, kinds, length)[()]
+
+    def columns(self, group: str, datasets: Dict[str, h5py.Dataset]) -> None:
+        """The datasets of `group` have one length (from their metadata, before the big reads)."""
+        if len({ds.shape[:1] for ds in datasets.values()}) > 1:
+            self.fail(f"the datasets under {group} differ in length: "
+                      + ", ".join(f"{k}{list(ds.shape[:1])}" for k, ds in datasets.items()))
 
 
 @contextmanager
@@ -339,8 +350,22 @@ def _check_moments(c: _Checker, name: str, q: Quantity) -> None:
             c.fail(f"{name}: {what} is {value}")
 
 
-def read_ensemble(path: str) -> Ensemble:
+def read_ensemble(path: str, isolate: bool = False, timeout: float = None) -> Ensemble:
     """The ensemble file `path` written by `saltation run`; raises SaltationFileError if it is not one."""
+    return read_isolated(_read_ensemble, path, isolate, timeout)
+
+
+def read_trajectory(path: str, isolate: bool = False, timeout: float = None) -> Trajectory:
+    """The HDF5 file `path` written by `saltation trajectory -o FILE.h5`; raises SaltationFileError if not."""
+    return read_isolated(_read_trajectory, path, isolate, timeout)
+
+
+def read_file(path: str, isolate: bool = False, timeout: float = None):
+    """An Ensemble or a Trajectory, whichever `path` holds (by its filetype)."""
+    return read_isolated(_read_file, path, isolate, timeout)
+
+
+def _read_ensemble(path: str) -> Ensemble:
     with _reading(path) as c:
         common = _provenance(c, ENSEMBLE_FILETYPE)
         ens = Ensemble(grains=c.count(c.f, "grains"), hops_per_grain=c.count(c.f, "hops_per_grain"),
@@ -469,32 +494,25 @@ def _check_samples(c: _Checker, ens: Ensemble) -> None:
 def _samples(c: _Checker) -> Dict[str, np.ndarray]:
     """/samples: numeric columns, and `start` as an array of str ("rebound" or "entrainment")."""
     group = c.node("/samples", h5py.Group)
-    columns = {}
-    for name, ds in c.members(group, h5py.Dataset).items():
-        if name == "sample":  # version 3: the dimension scale
-            continue
-        if name == "start":
-            columns[name] = np.array([str(_text(v)) for v in ds[()]], dtype=str)
-            if not set(columns[name]) <= {"rebound", "entrainment"}:
-                c.fail(f"{ds.name} holds values other than 'rebound' and 'entrainment'")
-        else:
-            columns[name] = c.array(ds, "fiu")
-    if len({len(v) for v in columns.values()}) > 1:
-        c.fail("the datasets under /samples differ in length: " + ", ".join(f"{k}[{len(v)}]" for k, v in columns.items()))
+    datasets = {name: c.vector(ds, "OSU" if name == "start" else "fiu")
+                for name, ds in c.members(group, h5py.Dataset).items() if name != "sample"}  # 3.x: the scale
+    c.columns("/samples", datasets)
+    columns = {name: ds[()] for name, ds in datasets.items()}
+    if "start" in columns:
+        columns["start"] = np.array([str(_text(v)) for v in columns["start"]], dtype=str)
+        if not set(columns["start"]) <= {"rebound", "entrainment"}:
+            c.fail("/samples/start holds values other than 'rebound' and 'entrainment'")
     return columns
 
 
 def _columns(c: _Checker, group: str, skip=()) -> Dict[str, np.ndarray]:
-    columns = {name: c.array(ds, "fiu") for name, ds in c.members(c.node(group, h5py.Group), h5py.Dataset).items()
-               if name not in skip}
-    if len({len(v) for v in columns.values()}) > 1:
-        c.fail(f"the datasets under {group} differ in length: "
-               + ", ".join(f"{k}[{len(v)}]" for k, v in columns.items()))
-    return columns
+    datasets = {name: c.vector(ds, "fiu") for name, ds in c.members(c.node(group, h5py.Group), h5py.Dataset).items()
+                if name not in skip}
+    c.columns(group, datasets)
+    return {name: ds[()] for name, ds in datasets.items()}
 
 
-def read_trajectory(path: str) -> Trajectory:
-    """The HDF5 file `path` written by `saltation trajectory -o FILE.h5`; raises SaltationFileError if not."""
+def _read_trajectory(path: str) -> Trajectory:
     with _reading(path) as c:
         tr = Trajectory(**_provenance(c, TRAJECTORY_FILETYPE))
         tr.points = _columns(c, "/trajectory")
@@ -539,14 +557,18 @@ def _hop_strings(c: _Checker, name: str, dataset: bool) -> List[str]:
     return [str(_text(v)) for v in values]
 
 
-def read_file(path: str):
-    """An Ensemble or a Trajectory, whichever `path` holds (by its filetype)."""
+def file_type(path: str) -> str:
+    """The filetype of an ensemble or trajectory file; SaltationFileError for any other file."""
     with _reading(path) as c:
         filetype = _text(c.f.attrs.get("filetype"))
         if not isinstance(filetype, str) or filetype not in (ENSEMBLE_FILETYPE, TRAJECTORY_FILETYPE):
             c.fail(f"filetype is '{'<missing>' if filetype is None else filetype}', expected "
                    f"'{ENSEMBLE_FILETYPE}' or '{TRAJECTORY_FILETYPE}'")
-    return read_trajectory(path) if filetype == TRAJECTORY_FILETYPE else read_ensemble(path)
+    return filetype
+
+
+def _read_file(path: str):
+    return _read_trajectory(path) if file_type(path) == TRAJECTORY_FILETYPE else _read_ensemble(path)
 
 
 def scene_parameters(data) -> Optional[Dict[str, float]]:

@@ -13,6 +13,7 @@ from typing import Dict, List
 import h5py
 import numpy as np
 
+from .isolation import read_isolated
 from .reader import SaltationFileError, _reading, _text
 
 FILETYPE = "saltation-sweep-index"
@@ -106,9 +107,14 @@ def _read_v2(c, path: str, version: tuple) -> SweepIndex:
                       units={q: c.text(c.node(f"mean_{q}", h5py.Dataset), "units") for q in quantities})
 
 
-def read_index(path: str) -> SweepIndex:
+def read_index(path: str, isolate: bool = False, timeout: float = None) -> SweepIndex:
     """DIR/index.h5 of `saltation sweep` (versions 1.x and 2.x); raises SaltationFileError if it is not one or is
-    malformed."""
+    malformed. With `isolate=True`, read in a child process as reader.read_ensemble: a crash or a hang of libhdf5 on
+    a damaged index is a SaltationFileError too (after `timeout` seconds at most)."""
+    return read_isolated(_read_index, path, isolate, timeout)
+
+
+def _read_index(path: str) -> SweepIndex:
     with _reading(path) as c:
         version = _header(c)
         index = (_read_v1 if version[0] == 1 else _read_v2)(c, path, version)
@@ -164,9 +170,10 @@ def positions(index: SweepIndex, x: str):
     return np.array([categories.index(v) for v in values], dtype=float), categories
 
 
-def plot(index: SweepIndex, x: str, y: str, png: str, pdf: bool = False) -> list:
+def plot(index: SweepIndex, x: str, y: str, png: str, pdf: bool = False, isolate: bool = False) -> list:
     """The mean of quantity y (stderr bars) against varied key x, numeric or text; failed and pending points
-    are left out, points whose run warned are circled in red. Returns the paths written."""
+    are left out, points whose run warned are circled in red; the caption's point file is read as read_ensemble
+    with `isolate`. Returns the paths written."""
     _check_choice(index, x, y)
     from . import style
     style.apply()
@@ -190,7 +197,7 @@ def plot(index: SweepIndex, x: str, y: str, png: str, pdf: bool = False) -> list
     ax.set_xlabel(style.key_label(x))
     ax.set_ylabel("mean " + style.label(y, index.units[y]))
     ax.legend()
-    ax.set_title(caption(index), fontsize=8)
+    ax.set_title(caption(index, isolate), fontsize=8)
     return style.save(fig, png, pdf)
 
 
@@ -198,7 +205,7 @@ def plot(index: SweepIndex, x: str, y: str, png: str, pdf: bool = False) -> list
 CAPTION_KEYS = {"diameter_m": "sediment.diameter", "stage": "flow.transport_stage", "depth_m": "flow.depth"}
 
 
-def caption(index: SweepIndex) -> str:
+def caption(index: SweepIndex, isolate: bool = False) -> str:
     """The sweep's name and finished points, and the scene parameters that stay fixed over it (D, tau*/tau*c,
     depth, from its first finished point file), with the varied ones left out."""
     from . import style
@@ -209,6 +216,6 @@ def caption(index: SweepIndex) -> str:
     if not finished.any():
         return text
     point = os.path.join(os.path.dirname(index.path), index.file[int(np.argmax(finished))])
-    scene = scene_parameters(read_ensemble(point)) or {}
+    scene = scene_parameters(read_ensemble(point, isolate)) or {}
     fixed = {name: value for name, value in scene.items() if CAPTION_KEYS[name] not in index.keys}
     return ", ".join(style.scene_parts(**fixed) + [text])
