@@ -86,7 +86,7 @@ def _header_offsets(path):
 
 def test_damaged_superblock_and_object_headers_are_one_error(run, tmp_path, capsys):
     """A byte of the superblock or of an object header inverted, the version byte of the root's hops_per_grain
-    attribute message set to 0xFF (libhdf5 1.10 segfaults on it), or the file cut inside an object header: one
+    attribute message set to 0xFF (libhdf5 1.10 segfaults on it after some reads), or the file cut inside an object header: one
     SaltationFileError naming the file (or the undamaged data), never a crash, a hang or another exception."""
     path, _ = run
     raw = open(path, "rb").read()
@@ -101,8 +101,8 @@ def test_damaged_superblock_and_object_headers_are_one_error(run, tmp_path, caps
             errors += 1
     assert errors >= len(offsets) - 2
     crash = _damaged(path, tmp_path / "crash.h5", [(_attribute_message(raw, b"hops_per_grain"), 0xFF)])
-    with pytest.raises(SaltationFileError, match=re.escape(crash) + r": corrupted or unreadable \(libhdf5 crashed"):
-        read_ensemble(crash, isolate=True)
+    with pytest.raises(SaltationFileError, match=re.escape(crash) + r": corrupted or unreadable \("):
+        read_ensemble(crash, isolate=True)  # a crash in a forked child; an HDF5 error in a fresh process
     cut = tmp_path / "cut.h5"
     cut.write_bytes(raw[:offsets[-1]])
     for damaged in (crash, str(cut)):
