@@ -119,12 +119,21 @@ AlphaWindow admissible_window(const BedSphere& struck, const BedSphere* others, 
   const int n = std::min(n_others, 8);
   const int m = breakpoints(a, struck, others, n, cuts.data());
   AlphaWindow window;
-  // alpha(delta) = (pi - T) - asin(delta): the entry point's normal turns from -u by asin(delta) towards w.
-  const auto alpha = [&](double delta) { return (pi - incidence) - std::asin(std::clamp(delta, -1.0, 1.0)); };
+  // alpha(delta) = (pi - T) - asin(delta): the entry point's normal turns from -u by asin(delta) towards w. The
+  // last value is kept: an interval's lower cut is often the upper cut of the one before.
+  double last_delta = std::numeric_limits<double>::quiet_NaN(), last_alpha = 0.0;
+  const auto alpha = [&](double delta) {
+    if (delta != last_delta) {
+      last_delta = delta;
+      last_alpha = (pi - incidence) - std::asin(std::clamp(delta, -1.0, 1.0));
+    }
+    return last_alpha;
+  };
   for (int i = 0; i + 1 < m; ++i) {
     const double lo = std::max(cuts[i], -1.0), hi = std::min(cuts[i + 1], 1.0);
     if (!(hi > lo) || !first_hit(0.5 * (lo + hi), a, struck, others, n)) continue;
-    AlphaWindow::Part part{alpha(hi), alpha(lo)};
+    const double alpha_lo = alpha(lo);
+    AlphaWindow::Part part{alpha(hi), alpha_lo};
     if (window.count > 0 && window.parts[window.count - 1].lo == part.hi)
       window.parts[window.count - 1].lo = part.lo;  // adjacent: one part
     else if (window.count < static_cast<int>(window.parts.size()))

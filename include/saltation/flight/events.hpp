@@ -210,18 +210,16 @@ class BedContactEvent {
 
   template <class Stepper>
   [[gnu::always_inline]] ImpactEvent locate_in(const Stepper& st, double t0, double te) {
-    const auto gap_at = [&](double t) { return gap(st.dense(t, 0), st.dense(t, 1)); };
-    const auto speed = [&](double t) {
-      const double u = value_at(st, t, 2), v = value_at(st, t, 3);
-      return std::sqrt(u * u + v * v);
-    };
-    if (above_bed(st, t0, te)) {
+    const auto gap_at = [&](double t) { return gap(value_at(st, t, 0), value_at(st, t, 1)); };
+    const Point a = point_at(st, t0), e = point_at(st, te);
+    if (above_bed(a, e)) {
       cleared_ = true;
       return {false, te};
     }
-    const double vmax = std::max(1.25 * std::max(speed(t0), speed(te)), 1e-300);
+    const auto speed = [](const Point& p) { return std::sqrt(p[2] * p[2] + p[3] * p[3]); };
+    const double vmax = std::max(1.25 * std::max(speed(a), speed(e)), 1e-300);
     const double least = std::min((te - t0) / kSamples, kChord / vmax);
-    double ta = t0, ga = gap_at(t0);
+    double ta = t0, ga = gap(a[0], a[1]);
     cleared_ = cleared_ || ga > 0.0;
     while (ta < te) {
       const double distance = std::sqrt(std::max(ga, 0.0) + 1.0) - 1.0;
@@ -250,7 +248,7 @@ class BedContactEvent {
     if (bed_.periodic()) {
       f.contact_alpha = bed_contact_alpha(x, y, start_.phase);
     } else {
-      const std::int64_t k = nearest_sphere(x, y);
+      const std::int64_t k = nearest_sphere(x, y).k;
       const BedSphere c = sphere(k);
       f.contact_alpha = std::atan2(y - c.y, x - c.x);
       f.struck_sphere = k;
@@ -263,19 +261,28 @@ class BedContactEvent {
   static constexpr double kChord = 0.02;
   static constexpr double kPocket = 0.36602540378443865;
   static constexpr int kWindow = 8;  // the most spheres local_top takes the top of
+  using Point = std::array<double, 4>;  // x, y, u, v
 
-  // Whether the path over [t0, te] stays above every contact circle: its ends above the highest one (near them, on
-  // the random bed, when x moves one way) and no lowest point between (v_y not - then +).
-  template <class Stepper>
-  bool above_bed(const Stepper& st, double t0, double te) const {
-    if (value_at(st, t0, 3) < 0.0 && value_at(st, te, 3) > 0.0) return false;
-    const double y0 = value_at(st, t0, 1), y1 = value_at(st, te, 1);
-    if (y0 > top_ && y1 > top_) return true;
+  // Whether the path between the step's ends a and e stays above every contact circle: its ends above the highest
+  // one (near them, on the random bed, when x moves one way) and no lowest point between (v_y not - then +).
+  bool above_bed(const Point& a, const Point& e) const {
+    if (a[3] < 0.0 && e[3] > 0.0) return false;
+    if (a[1] > top_ && e[1] > top_) return true;
     if (bed_.periodic()) return false;
-    if ((value_at(st, t0, 2) > 0.0) != (value_at(st, te, 2) > 0.0)) return false;
-    const double x0 = value_at(st, t0, 0), x1 = value_at(st, te, 0);
-    const double local = local_top(std::min(x0, x1) - 1.0, std::max(x0, x1) + 1.0);
-    return y0 > local && y1 > local;
+    if ((a[2] > 0.0) != (e[2] > 0.0)) return false;
+    const double local = local_top(std::min(a[0], e[0]) - 1.0, std::max(a[0], e[0]) + 1.0);
+    return a[1] > local && e[1] > local;
+  }
+
+  // x, y, u, v at t: value_at's values (the stepper's states at its step's ends), each state read once.
+  template <class Stepper>
+  static Point point_at(const Stepper& st, double t) {
+    const bool current = t == st.current_time();
+    if (current || t == st.previous_time()) {
+      const auto s = current ? st.state() : st.previous_state();
+      return {s[0], s[1], s[2], s[3]};
+    }
+    return {st.dense(t, 0), st.dense(t, 1), st.dense(t, 2), st.dense(t, 3)};
   }
 
   // The highest contact-circle top of the random bed's spheres centred in [xa, xb] (the global top for a long span).
@@ -290,23 +297,21 @@ class BedContactEvent {
 
   // |p - c|^2 - 1 for the nearest bed sphere centre c: negative inside its contact circle.
   double gap(double x, double y) const {
-    if (bed_.periodic()) return bed_gap(x, y, start_.phase);
-    const BedSphere c = sphere(nearest_sphere(x, y));
-    const double dx = x - c.x, dy = y - c.y;
-    return dx * dx + dy * dy - 1.0;
+    return bed_.periodic() ? bed_gap(x, y, start_.phase) : nearest_sphere(x, y).d2 - 1.0;
   }
-  // The random bed's sphere nearest to (x, y): among the three whose index is nearest x (|xi| < 1/2).
-  std::int64_t nearest_sphere(double x, double y) const {
+  // The random bed's sphere nearest to (x, y), among the three whose index is nearest x (|xi| < 1/2), and the
+  // squared distance to its centre.
+  struct Nearest {
+    std::int64_t k;
+    double d2;
+  };
+  Nearest nearest_sphere(double x, double y) const {
     const std::int64_t k0 = index_floor(x - start_.phase + 0.5);
-    std::int64_t best = k0;
-    double best_d2 = std::numeric_limits<double>::infinity();
+    Nearest best{k0, std::numeric_limits<double>::infinity()};
     for (std::int64_t k = k0 - 1; k <= k0 + 1; ++k) {
       const BedSphere c = sphere(k);
       const double d2 = (x - c.x) * (x - c.x) + (y - c.y) * (y - c.y);
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = k;
-      }
+      if (d2 < best.d2) best = {k, d2};
     }
     return best;
   }
