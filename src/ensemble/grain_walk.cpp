@@ -95,7 +95,7 @@ Rebound GrainWalk::splash_landed(const Flight& flight) {
   // The struck sphere and its neighbours in the frame of the hop's end (the grain's centre at x = 0).
   constexpr int kSide = 3;  // neighbours on each side that can shadow a contact (docs/collisions.md)
   const auto sphere = [&](std::int64_t k) {
-    const BedSphere s = random_bed_sphere(bed.geometry, flight.end.key, k);
+    const BedSphere& s = spheres_(k);  // the grain's bed: flight.end.key
     return BedSphere{s.x + flight.end.phase, s.y};
   };
   const std::int64_t k = flight.struck_sphere;

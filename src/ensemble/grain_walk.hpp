@@ -21,11 +21,12 @@ class GrainWalk {
             Engine& engine, FluidPath fluid, double bed_level)
       : scene_(scene), entrainment_(entrainment), engine_(engine), fluid_(std::move(fluid)), v_(takeoff), hops_(hops),
         bed_level_(bed_level),
-        place_(initial_place(scene.bed.law, engine)) {}
+        place_(initial_place(scene.bed.law, engine)), spheres_(scene.bed.law.geometry, place_.key) {}
   bool wants_hop() const { return !ended_ && i_ < hops_; }
   const Vec2& takeoff() const { return v_; }
   FluidPath& fluid() { return fluid_; }
   const BedPlace& place() const { return place_; }  // the bed row under the grain
+  const BedSphereCache& spheres() const { return spheres_; }  // the random bed's spheres, drawn once while near
   std::uint64_t hops_flown() const { return i_; }
   void stop() { ended_ = true; }
 
@@ -46,6 +47,7 @@ class GrainWalk {
   std::uint64_t hops_, i_ = 0;
   double bed_level_;
   BedPlace place_;
+  BedSphereCache spheres_;
   StartKind start_ = StartKind::Entrainment;
   bool ended_ = false;
 };

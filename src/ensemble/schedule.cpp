@@ -40,6 +40,7 @@ class LaneBatches final : public flight::LaneFeeder {
     for (;;) {
       if (g.walk && g.walk->wants_hop() && !run_.stopping()) {
         job = {g.walk->takeoff(), &g.engine, &g.walk->fluid(), g.walk->place()};
+        job.spheres = &g.walk->spheres();
         if (takes_off(job.takeoff)) return true;
         done(lane, no_takeoff(job.takeoff));
         continue;

@@ -239,7 +239,7 @@ class Flights {
     }
     const double y0 = m_.bed_contact ? job.place.y : ImpactEvent::start_height();
     const bool plain = !limits_.bed_contact && !m_.stochastic && !(job.observer && *job.observer);
-    l = LaneState{true, plain, 0, 0.0, ApexObserver{y0}, Flight{}, job, CollisionClock{}, BedContactEvent(job.place, m_.bed),
+    l = LaneState{true, plain, 0, 0.0, ApexObserver{y0}, Flight{}, job, CollisionClock{}, BedContactEvent(job.place, m_.bed, job.spheres),
                   TrajectoryRecorder(m_, job.observer, job.dense_samples)};
     l.f.takeoff_velocity = job.takeoff;
     State x{};

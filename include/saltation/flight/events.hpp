@@ -203,8 +203,10 @@ struct ImpactEvent {
 class BedContactEvent {
  public:
   BedContactEvent() = default;
-  explicit BedContactEvent(const BedPlace& start, const BedGeometry& bed = BedGeometry{})
-      : start_(start), bed_(bed), spheres_(bed, start.key), top_(bed_contact_top(bed)),
+  // `spheres`: the grain's cache of its bed (start.key), shared over its hops; without it the event draws its own.
+  explicit BedContactEvent(const BedPlace& start, const BedGeometry& bed = BedGeometry{},
+                           const BedSphereCache* spheres = nullptr)
+      : start_(start), bed_(bed), shared_(spheres), own_(bed, start.key), top_(bed_contact_top(bed)),
         lowest_(kPocket - (bed.periodic() ? 0.0 : kElevationTruncation * bed.elevation_sd)) {}
   double start_height() const { return start_.y; }
 
@@ -318,13 +320,14 @@ class BedContactEvent {
   static std::int64_t index_floor(double x) { return static_cast<std::int64_t>(std::floor(x)); }
   // Sphere k in the flight frame.
   BedSphere sphere(std::int64_t k) const {
-    const BedSphere& s = spheres_(k);
+    const BedSphere& s = shared_ ? (*shared_)(k) : own_(k);
     return {s.x + start_.phase, s.y};
   }
 
   BedPlace start_;
   BedGeometry bed_;
-  BedSphereCache spheres_;
+  const BedSphereCache* shared_ = nullptr;
+  BedSphereCache own_;
   double top_ = 0.5, lowest_ = kPocket;
   bool cleared_ = false;  // the gap has been positive: the grain is off the bed
 };

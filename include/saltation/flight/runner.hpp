@@ -9,12 +9,13 @@
 
 #include "saltation/flight/model.hpp"
 #include "saltation/flight/setup.hpp"
+#include "saltation/physics/bed_row.hpp"
 
 namespace saltation::flight {
 
 // A flight for a lane: the takeoff (m/s, takes_off() holds), the grain's stream, its fluid path (turbulent flows:
-// carried in and left at the hop's end), its place on the bed (landing-position) and an optional observer of
-// the trajectory with `dense_samples` samples per step.
+// carried in and left at the hop's end), its place on the bed (landing-position), its random bed's spheres and an
+// optional observer of the trajectory with `dense_samples` samples per step.
 struct FlightJob {
   Vec2 takeoff{0.0, 0.0};
   Engine* engine = nullptr;
@@ -22,6 +23,7 @@ struct FlightJob {
   BedPlace place{};
   const TrajectoryObserver* observer = nullptr;
   int dense_samples = 0;
+  const BedSphereCache* spheres = nullptr;  // the grain's random-bed spheres, kept over its hops (none: per flight)
 };
 
 // The right-hand side's terms, in summation order (a fixed array: the engine's units instantiate no container code
