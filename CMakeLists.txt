@@ -75,7 +75,7 @@ saltation_layer(core
   LINKS Eigen3::Eigen Boost::boost nlohmann_json::nlohmann_json fmt::fmt)
 add_dependencies(saltation_core saltation_build_info)
 saltation_layer(numerics
-  SOURCES src/numerics/histogram.cpp src/numerics/random.cpp
+  SOURCES src/numerics/ar1_exit.cpp src/numerics/histogram.cpp src/numerics/random.cpp
   LINKS saltation_core)
 saltation_layer(physics
   SOURCES src/physics/basset.cpp src/physics/bed.cpp src/physics/bed_row.cpp src/physics/landing.cpp src/physics/collision.cpp src/physics/drag.cpp src/physics/pocket.cpp

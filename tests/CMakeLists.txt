@@ -2,7 +2,7 @@
 # labels are its Catch2 tags, so `ctest -L paper` runs the paper's numbers.
 set(SALTATION_TEST_SOURCES
   core/catch_main.cpp core/test_files.cpp core/test_progress.cpp
-  numerics/test_histogram.cpp numerics/test_integrator.cpp numerics/test_lane_math.cpp numerics/test_lane_stepper.cpp numerics/test_atan2.cpp numerics/test_random.cpp
+  numerics/test_ar1_exit.cpp numerics/test_histogram.cpp numerics/test_integrator.cpp numerics/test_lane_math.cpp numerics/test_lane_stepper.cpp numerics/test_atan2.cpp numerics/test_random.cpp
   physics/test_bed.cpp physics/test_bed_row.cpp physics/test_collision.cpp physics/test_flow_forces.cpp physics/test_paper_numbers.cpp physics/test_landing.cpp physics/test_turbulence.cpp physics/test_turbulence_profiles.cpp
   config/test_scene.cpp config/test_schema.cpp config/test_magnitudes.cpp config/test_fuzz_inputs.cpp
   flight/test_flight.cpp flight/test_turbulent_flight.cpp flight/test_turbulent_lanes.cpp flight/test_bed_contact.cpp flight/test_flight_interrupt.cpp flight/test_events.cpp flight/test_takeoff_step.cpp

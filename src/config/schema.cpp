@@ -278,6 +278,13 @@ void pocket_keys(std::vector<SceneKey>& keys) {
                         "balance of the median pocket is neutral at tau*c (0: under the mean flow, Wiberg & Smith "
                         "1987; > 0: the overlap of fluid and grain distributions, Grass 1970)",
                         [](auto& s) -> auto& { return s.bed.threshold_sigmas; }));
+  keys.push_back(choice<RestSampling>(
+      "bed.rest_sampling", {{"quasi-stationary", RestSampling::QuasiStationary}, {"explicit", RestSampling::Explicit}},
+      "how a rest in a pocket samples the fluid (every T_L/2): explicit = each sample tested until the grain moves; "
+      "quasi-stationary = explicitly until 24 samples in a row lie below the tangent of the region where the grain "
+      "moves, then the first sample over it drawn from the quasi-stationary exit of the AR(1) process (the same "
+      "rests within statistical error, docs/model.md)",
+      [](auto& s) -> auto& { return s.bed.rest_sampling; }));
 }
 
 void entrainment_keys(std::vector<SceneKey>& keys) {

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <boost/random/normal_distribution.hpp>
 
 #include "saltation/config/derived.hpp"
 #include "saltation/core/constants.hpp"
 #include "saltation/flight/forces.hpp"
+#include "saltation/numerics/ar1_exit.hpp"
 #include "saltation/physics/drag.hpp"
 #include "saltation/physics/bed_row.hpp"
 #include "saltation/physics/pocket.hpp"
@@ -24,16 +26,33 @@ double centre_height(const ArcState& s) { return s.base + std::cos(s.beta) - 0.5
 // The height the fluctuations are seen at: the centre, but not below the crest (the centre of a grain in a deep
 // pocket is below the log law's zero plane, where T_L and the sampling interval vanish).
 double fluid_height(const ArcState& s) { return std::max(centre_height(s), 0.0); }
+// Samples in a row below the tangent half-plane after which a rest's fluid state is taken as quasi-stationary:
+// the memory of the start decays as (lambda_2 / lambda_1)^K <= 0.61^24 ~ 1e-5 (scripts/ar1_exit_table.py).
+constexpr int kQuasiStationary = 24;
+
 // The fluid seen at a fixed height y (a grain at rest), sampled every T_L(y) / 2 by the exact update `advance`,
-// with fluctuation's profiles computed once (the same bits as fluctuation(t, s, y)).
+// with its factors and fluctuation's profiles computed once (the same bits as advance and fluctuation(t, s, y)). The state (w, c) is an AR(1)
+// with factor a = e^-1/2 about the mean (w_mean, 0), w_mean = T_L dsigma_v/dy.
 struct FixedPoint {
-  const OpenChannelTurbulence& turbulence;
-  double y, dt, sigma_u, sigma_v, rho, rho_c;
-  FixedPoint(const OpenChannelTurbulence& t, double y_)
-      : turbulence(t), y(y_), dt(0.5 * t.lagrangian_time(y_)), sigma_u(t.sigma_u(y_)), sigma_v(t.sigma_v(y_)),
-        rho(t.correlation(y_)), rho_c(std::sqrt(1.0 - rho * rho)) {}
-  FluidSample next(const FluidSample& s, Engine& engine) const { return advance(turbulence, s, y, dt, engine); }
+  double tl, dt, sigma_u, sigma_v, rho, rho_c, dsigma_v_dy, w_mean;
+  OuFactors factors;
+  FixedPoint(const OpenChannelTurbulence& t, double y)
+      : tl(t.lagrangian_time(y)), dt(0.5 * tl), sigma_u(t.sigma_u(y)), sigma_v(t.sigma_v(y)),
+        rho(t.correlation(y)), rho_c(std::sqrt(1.0 - rho * rho)), dsigma_v_dy(t.dsigma_v_dy(y)),
+        w_mean(tl * dsigma_v_dy), factors(ou_factors(0.5)) {}
+  FluidSample next(const FluidSample& s, Engine& engine) const { return advance_by(factors, tl, dsigma_v_dy, s, engine); }
   Vec2 fluctuation(const FluidSample& s) const { return Vec2(sigma_u * (rho * s.w + rho_c * s.c), sigma_v * s.w); }
+  // The state about its mean, and back.
+  Vec2 centred(const FluidSample& s) const { return Vec2(s.w - w_mean, s.c); }
+  FluidSample state(const Vec2& x) const { return {x.x() + w_mean, x.y()}; }
+};
+
+// The half-plane normal . x > level of the centred fluid state x (FixedPoint::centred) that holds the states which
+// move a resting grain: the tangent at the point of that region nearest to the mean (unit variance in every
+// direction), FORM's design point.
+struct RestRegion {
+  Vec2 normal;
+  double level;
 };
 }  // namespace
 
@@ -55,6 +74,7 @@ PocketBed::PocketBed(const Scene& s, const OpenChannelTurbulence* turbulence)
   max_rest_ = s.bed.max_rest_time * u_star / velocity_scale_;
   free_gravity_si_ = (rho_s - 1.0) * s.fluid.gravity * D / free_mass_;  // times D: v^2 per unit rim height
   exposure_ = calibrated_exposure(s);
+  rest_sampling_ = s.bed.rest_sampling;
 }
 
 double PocketBed::mean_velocity(double y) const { return log_law_ ? log_law_->velocity(y) : uniform_velocity_; }
@@ -116,6 +136,9 @@ struct PocketBed::Motion {
   double motion_start = 0.0;   // when the current motion began
   std::uint64_t crossed = 0;   // pockets crossed in it
   bool moving = true;
+  // The region of the last pocket rested in at its pivot, keyed by its pivot angle and base (all it depends on).
+  std::optional<RestRegion> region = std::nullopt;
+  double region_pivot = kNaN, region_base = kNaN;
 
   FluidSample sample(double at) const { return bed.turbulence_ ? fluid.at(at) : FluidSample{}; }
   // The normal reaction and the tangential acceleration on the arc now, for the fluid sample s.
@@ -154,7 +177,19 @@ struct PocketBed::Motion {
     moving = true;
     motion_start = t;
   }
+  // The tangential fluid force on the grain at rest for the fluctuation u', and the friction that holds it.
+  struct Hold {
+    double tangential, resist;
+  };
+  Hold hold(const Profiles& p, const Vec2& u_prime) const;
   double rest_accel(const Profiles& p, const Vec2& u_prime) const;
+  std::optional<RestRegion> rest_region(const Profiles& p, const FixedPoint& point) const;
+  const std::optional<RestRegion>& pocket_region(const Profiles& p, const FixedPoint& point);
+  bool rest_over();
+  void next_sample(const FixedPoint& point);
+  bool exit_rest(const FixedPoint& point, const RestRegion& region);
+  bool rest_explicit(const Profiles& p, const FixedPoint& point);
+  bool rest_quasi_stationary(const Profiles& p, const FixedPoint& point, const RestRegion& region);
   bool cross();
   bool step(double dt);
   bool rest();
@@ -207,19 +242,121 @@ bool PocketBed::Motion::step(double dt) {
   return false;
 }
 
+PocketBed::Motion::Hold PocketBed::Motion::hold(const Profiles& p, const Vec2& u_prime) const {
+  const Vec2 f = bed.force(p, Vec2(0.0, 0.0), u_prime);
+  return {f.dot(tangent(st.beta)), bed.friction_ * std::max(-f.dot(normal(st.beta)), 0.0)};
+}
+
 // The tangential acceleration of the grain at rest for the fluctuation u' (0: it stays), and whether it lifts.
 double PocketBed::Motion::rest_accel(const Profiles& p, const Vec2& u_prime) const {
-  const Vec2 f = bed.force(p, Vec2(0.0, 0.0), u_prime);
-  const double reaction = std::max(-f.dot(normal(st.beta)), 0.0), ft = f.dot(tangent(st.beta));
-  const double resist = bed.friction_ * reaction;
-  if (ft > resist) return (ft - resist) / bed.rolling_mass_;
-  if (ft < -resist && st.beta < st.pivot) return (ft + resist) / bed.rolling_mass_;
+  const Hold h = hold(p, u_prime);
+  if (h.tangential > h.resist) return (h.tangential - h.resist) / bed.rolling_mass_;
+  if (h.tangential < -h.resist && st.beta < st.pivot) return (h.tangential + h.resist) / bed.rolling_mass_;
   return 0.0;
+}
+
+// The design point of the region where the grain at the pivot moves, g = F.t - mu_r N > 0 in the centred state x,
+// by the Hasofer-Lind-Rackwitz-Fiessler iteration x' = (grad g . x - g) grad g / |grad g|^2 from the mean;
+// nullopt when it does not converge.
+std::optional<RestRegion> PocketBed::Motion::rest_region(const Profiles& p, const FixedPoint& point) const {
+  constexpr double h = 1e-6;
+  const auto g = [&](const Vec2& x) {
+    const Hold f = hold(p, point.fluctuation(point.state(x)));
+    return f.tangential - f.resist;
+  };
+  Vec2 x(0.0, 0.0);
+  for (int i = 0; i < 50; ++i) {
+    const double g0 = g(x);
+    const Vec2 grad((g(x + Vec2(h, 0.0)) - g0) / h, (g(x + Vec2(0.0, h)) - g0) / h);
+    const double norm2 = grad.squaredNorm();
+    if (!(norm2 > 0.0) || !std::isfinite(norm2)) return std::nullopt;
+    const Vec2 next = (grad.dot(x) - g0) / norm2 * grad;
+    const bool converged = (next - x).norm() < 1e-6;
+    x = next;
+    if (converged) return RestRegion{grad / std::sqrt(norm2), grad.dot(x) / std::sqrt(norm2)};
+  }
+  return std::nullopt;
+}
+
+// rest_region for the pocket the grain rests in, once per pocket.
+const std::optional<RestRegion>& PocketBed::Motion::pocket_region(const Profiles& p, const FixedPoint& point) {
+  if (st.pivot != region_pivot || st.base != region_base) {
+    region = rest_region(p, point);
+    region_pivot = st.pivot;
+    region_base = st.base;
+  }
+  return region;
+}
+
+// Whether the rest has outlasted bed.max_rest_time_D_ustar at the next sample (then counted to it).
+bool PocketBed::Motion::rest_over() {
+  if (fluid.t_to - rest_start < bed.max_rest_) return false;
+  out.rest_time += (fluid.t_to - rest_start) * bed.time_scale_;
+  return true;
+}
+
+void PocketBed::Motion::next_sample(const FixedPoint& point) {
+  fluid.from = fluid.to;
+  fluid.to = point.next(fluid.from, engine);
+  fluid.t_from = fluid.t_to;
+  fluid.t_to += point.dt;
+}
+
+// From the quasi-stationary law below the level, on to the first sample over it (Ar1Exit): its component along the
+// level's normal from the exit law, the other one's the AR(1)'s after those samples. True when the rest outlasts
+// bed.max_rest_time_D_ustar first.
+bool PocketBed::Motion::exit_rest(const FixedPoint& point, const RestRegion& region) {
+  const double cap = std::max(std::ceil((rest_start + bed.max_rest_ - fluid.t_to) / point.dt), 1.0);
+  const double n = Ar1Exit::samples_to_exit(region.level, cap, engine);
+  if (n >= cap) {
+    out.rest_time += (fluid.t_to + cap * point.dt - rest_start) * bed.time_scale_;
+    return true;
+  }
+  const Vec2 along(-region.normal.y(), region.normal.x());
+  const double decay = std::pow(point.factors.a, n);
+  const double s = decay * along.dot(point.centred(fluid.to)) +
+                   std::sqrt(1.0 - decay * decay) * boost::random::normal_distribution<double>(0.0, 1.0)(engine);
+  fluid.to = point.state(Ar1Exit::exit_state(region.level, engine) * region.normal + s * along);
+  fluid.from = fluid.to;
+  fluid.t_to += n * point.dt;
+  fluid.t_from = fluid.t_to - point.dt;
+  return false;
+}
+
+// Every sample tested until the grain moves; true when the rest outlasts bed.max_rest_time_D_ustar.
+bool PocketBed::Motion::rest_explicit(const Profiles& p, const FixedPoint& point) {
+  for (;;) {
+    if (rest_over()) return true;
+    t = fluid.t_to;
+    if (rest_accel(p, point.fluctuation(fluid.to)) != 0.0) return start_moving(), false;
+    next_sample(point);
+  }
+}
+
+// The samples below the region's half-plane cannot move the grain; after kQuasiStationary of them in a row the
+// state is quasi-stationary and the first sample over the half-plane is drawn (exit_rest). A sample over it moves
+// the grain when it lies in the region.
+bool PocketBed::Motion::rest_quasi_stationary(const Profiles& p, const FixedPoint& point, const RestRegion& region) {
+  int below = 0;
+  for (;;) {
+    if (rest_over()) return true;
+    t = fluid.t_to;
+    if (region.normal.dot(point.centred(fluid.to)) > region.level) {
+      if (rest_accel(p, point.fluctuation(fluid.to)) != 0.0) return start_moving(), false;
+      below = 0;
+    } else if (++below == kQuasiStationary) {
+      below = 0;
+      if (exit_rest(point, region)) return true;
+      continue;
+    }
+    next_sample(point);
+  }
 }
 
 // At rest until the fluid moves the grain; true when the rest outlasts bed.max_rest_time_D_ustar (at once under
 // the mean flow, which never changes). The fluid at rest is sampled every T_L / 2 (FixedPoint): a shorter gust
-// cannot lift the centre over the pivot.
+// cannot lift the centre over the pivot. At the pivot under bed.rest_sampling = quasi-stationary, by
+// rest_quasi_stationary; else (and where the design point is not found) every sample is tested.
 bool PocketBed::Motion::rest() {
   const double y = centre_height(st);
   const Profiles p = bed.profiles(y);
@@ -231,18 +368,9 @@ bool PocketBed::Motion::rest() {
   const double yf = fluid_height(st);
   const FixedPoint point(*bed.turbulence_, yf);
   if (rest_accel(p, fluctuation(*bed.turbulence_, fluid.at(t), yf)) != 0.0) return start_moving(), false;
-  for (;;) {
-    if (fluid.t_to - rest_start >= bed.max_rest_) {
-      out.rest_time += (fluid.t_to - rest_start) * bed.time_scale_;
-      return true;
-    }
-    t = fluid.t_to;
-    if (rest_accel(p, point.fluctuation(fluid.to)) != 0.0) return start_moving(), false;
-    fluid.from = fluid.to;
-    fluid.to = point.next(fluid.from, engine);
-    fluid.t_from = fluid.t_to;
-    fluid.t_to += point.dt;
-  }
+  if (bed.rest_sampling_ == RestSampling::QuasiStationary && st.beta == st.pivot)
+    if (const std::optional<RestRegion>& r = pocket_region(p, point)) return rest_quasi_stationary(p, point, *r);
+  return rest_explicit(p, point);
 }
 
 bool PocketBed::Motion::run() {

@@ -27,13 +27,6 @@ double interval(const OpenChannelTurbulence& t, const TimeScales& s, bool& half)
   half = !(tau < h);
   return half ? h : tau;
 }
-
-FluidSample advance_by(const OuFactors& k, double tl, double dsigma_v_dy, const FluidSample& s, Engine& engine) {
-  FluidSample out;
-  out.w = k.a * s.w - k.m * tl * dsigma_v_dy + k.noise * standard_normal(engine);
-  out.c = k.a * s.c + k.noise * standard_normal(engine);
-  return out;
-}
 }  // namespace
 
 double expm1_half(double y) {
@@ -86,6 +79,13 @@ FluidSample stationary_sample(Engine& engine) {
   s.w = standard_normal(engine);
   s.c = standard_normal(engine);
   return s;
+}
+
+FluidSample advance_by(const OuFactors& k, double tl, double dsigma_v_dy, const FluidSample& s, Engine& engine) {
+  FluidSample out;
+  out.w = k.a * s.w - k.m * tl * dsigma_v_dy + k.noise * standard_normal(engine);
+  out.c = k.a * s.c + k.noise * standard_normal(engine);
+  return out;
 }
 
 FluidSample advance(const OpenChannelTurbulence& t, const FluidSample& s, double y, double dt, Engine& engine) {

@@ -40,6 +40,42 @@ int leaving(const Scene& scene, int grains) {
   }
   return left;
 }
+
+// The rests of `grains` grains at rest in pockets drawn from their streams: how many leave within
+// bed.max_rest_time_D_ustar, the moments of the rest time (s, capped there) and of the lift-off speed (m/s).
+struct Rests {
+  int grains = 0, left = 0, lifted = 0;
+  double time = 0.0, time2 = 0.0, speed = 0.0, speed2 = 0.0;
+  double fraction() const { return static_cast<double>(left) / grains; }
+  double fraction_error() const { return std::sqrt(fraction() * (1.0 - fraction()) / grains); }
+  double mean_time() const { return time / grains; }
+  double time_error() const { return std::sqrt((time2 / grains - mean_time() * mean_time()) / grains); }
+  double mean_speed() const { return speed / lifted; }
+  double speed_error() const { return std::sqrt((speed2 / lifted - mean_speed() * mean_speed()) / lifted); }
+};
+Rests rests(const Scene& scene, int grains) {
+  const SaltationModel model(scene);
+  const PocketBed bed(scene, model.turbulence());
+  const BedGeometry& g = scene.bed.law.geometry;
+  Rests r;
+  r.grains = grains;
+  for (int i = 0; i < grains; ++i) {
+    Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
+    FluidPath fluid = model.start_fluid(engine);
+    const PocketSite site{g.periodic() ? 0 : draw_bed_key(g, engine), 1};
+    const auto state = bed.settles(Vec2(0.0, 0.0), false, site, engine);
+    const BedPhase phase = bed.run(*state, fluid, engine);
+    r.left += !phase.steps.empty() || phase.lifted_off;
+    r.time += phase.rest_time;
+    r.time2 += phase.rest_time * phase.rest_time;
+    if (phase.lifted_off) {
+      ++r.lifted;
+      r.speed += phase.velocity.norm();
+      r.speed2 += phase.velocity.squaredNorm();
+    }
+  }
+  return r;
+}
 }  // namespace
 
 TEST_CASE("pockets: pivot angles from the truncated normal, its mean and spread", "[rolling]") {
@@ -200,4 +236,27 @@ TEST_CASE("moment-balance on the random bed: flights start off the bed", "[rolli
   INFO("no_takeoff " << count(Outcome::NoTakeoff) << " of " << r.hops_flown);
   CHECK(count(Outcome::NoTakeoff) * 100 <= r.hops_flown);  // at most 1 % never leave the bed
   CHECK(count(Outcome::Deposition) > 0);
+}
+
+// bed.rest_sampling = quasi-stationary (the default) against the explicit walk, sand at three stages on both beds
+// (a rest of at most 300 D/u* keeps the explicit walk cheap): the share leaving, the mean rest and the mean lift-off
+// speed (the fluid state at the move) agree within 4 standard errors of their difference.
+TEST_CASE("quasi-stationary rests: the explicit walk's leaving share, rest time and lift-off speed", "[rolling]") {
+  const int grains = 150;
+  for (const char* geometry : {"regular", "random"})
+    for (double stage : {0.7, 1.5, 3.0}) {
+      std::vector<std::string> keys{std::string("bed.geometry=") + geometry, "bed.max_rest_time_D_ustar=300",
+                                    "flow.transport_stage=" + std::to_string(stage)};
+      const Rests fast = rests(scene_of("validation/nino_garcia_1998_sand.toml", keys), grains);
+      keys.push_back("bed.rest_sampling=explicit");
+      const Rests walk = rests(scene_of("validation/nino_garcia_1998_sand.toml", keys), grains);
+      INFO(geometry << " stage " << stage << ": leave " << fast.fraction() << " / " << walk.fraction() << ", rest "
+                    << fast.mean_time() << " / " << walk.mean_time() << " s, lift-off " << fast.mean_speed() << " / "
+                    << walk.mean_speed() << " m/s");
+      const double pooled = (fast.left + walk.left) / (2.0 * grains);
+      CHECK(std::abs(fast.fraction() - walk.fraction()) <= 4.0 * std::sqrt(2.0 * pooled * (1.0 - pooled) / grains));
+      CHECK(std::abs(fast.mean_time() - walk.mean_time()) <= 4.0 * std::hypot(fast.time_error(), walk.time_error()));
+      if (fast.lifted > 10 && walk.lifted > 10)
+        CHECK(std::abs(fast.mean_speed() - walk.mean_speed()) <= 4.0 * std::hypot(fast.speed_error(), walk.speed_error()));
+    }
 }

@@ -74,6 +74,12 @@ enum class EntrainmentLaw {
   MomentBalance,  // rests in a pocket, rolls out by the moment balance about its pivot, rolls (ensemble/rolling.hpp)
 };
 
+// How a rest in a pocket (bed.entrainment = moment-balance) samples the fluid (docs/model.md, "Pockets and rolling").
+enum class RestSampling {
+  QuasiStationary,  // explicitly until the fluid's state has forgotten the rest's start, then the first exit
+  Explicit,         // every sample tested until the grain moves
+};
+
 struct BedCollision {
   // restitution, friction, friction law, mass ratio, entrainment limit (in m/s here). e = 0.75 and f = 0.1 with
   // the Coulomb law: natural sand and gravel in water (docs/model.md "Defaults and their sources"); the
@@ -87,6 +93,7 @@ struct BedCollision {
   PocketLaw pocket{60.0, 10.0, 10.0, 85.0};
   double rolling_friction = 0.05;
   double threshold_sigmas = 3.0;
+  RestSampling rest_sampling = RestSampling::QuasiStationary;
 };
 
 enum class GrainCollisionMode { None, MeanForce, Stochastic };

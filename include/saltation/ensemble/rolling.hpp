@@ -114,6 +114,7 @@ class PocketBed {
   PocketLaw pocket_;
   BedGeometry geometry_;
   double max_rest_, velocity_scale_, time_scale_, free_gravity_si_;
+  RestSampling rest_sampling_;
 };
 
 }  // namespace saltation

@@ -122,6 +122,10 @@ struct OuFactors {
 };
 OuFactors ou_factors(double x);
 
+// The update of `advance` with its factors k = ou_factors(dt / T_L), T_L = tl and dsigma_v/dy given (a fixed point
+// sampled at a fixed interval takes them once).
+FluidSample advance_by(const OuFactors& k, double tl, double dsigma_v_dy, const FluidSample& s, Engine& engine);
+
 // e^y - 1 for y in [-1/2, 0] by a polynomial, within 1.5 ulp, at a third of std::expm1's cost.
 double expm1_half(double y);
 
