@@ -24,30 +24,13 @@ Scene still_scene() {
   return scene_of("default.toml", {"flow.profile=uniform", "flow.velocity=0", "flow.turbulence=none"});
 }
 
-// Grains at rest in pockets drawn from their streams (as run_ensemble's grains) that leave their pocket within
-// bed.max_rest_time_D_ustar, of `grains`.
-int leaving(const Scene& scene, int grains) {
-  const SaltationModel model(scene);
-  const PocketBed bed(scene, model.turbulence());
-  int left = 0;
-  for (int i = 0; i < grains; ++i) {
-    Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
-    FluidPath fluid = model.start_fluid(engine);
-    // A pocket of the scene's bed: on the random bed, over sphere 1 of a bed drawn for the grain.
-    const PocketSite site{draw_bed_key(scene.bed.law.geometry, engine), 1};
-    const BedPhase phase = bed.run(*bed.settles(Vec2(0.0, 0.0), false, site, engine), fluid, engine);
-    left += !phase.steps.empty() || phase.lifted_off;
-  }
-  return left;
-}
-
-// The rests of `grains` grains at rest in pockets drawn from their streams: how many leave within
-// bed.max_rest_time_D_ustar, the moments of the rest time (s, capped there) and of the lift-off speed (m/s).
+// The rests of `grains` grains at rest in pockets drawn from their streams (as run_ensemble's grains): how many
+// leave their pocket within bed.max_rest_time_D_ustar, the moments of the rest time (s, capped there) and of the
+// lift-off speed (m/s).
 struct Rests {
   int grains = 0, left = 0, lifted = 0;
   double time = 0.0, time2 = 0.0, speed = 0.0, speed2 = 0.0;
   double fraction() const { return static_cast<double>(left) / grains; }
-  double fraction_error() const { return std::sqrt(fraction() * (1.0 - fraction()) / grains); }
   double mean_time() const { return time / grains; }
   double time_error() const { return std::sqrt((time2 / grains - mean_time() * mean_time()) / grains); }
   double mean_speed() const { return speed / lifted; }
@@ -56,15 +39,14 @@ struct Rests {
 Rests rests(const Scene& scene, int grains) {
   const SaltationModel model(scene);
   const PocketBed bed(scene, model.turbulence());
-  const BedGeometry& g = scene.bed.law.geometry;
   Rests r;
   r.grains = grains;
   for (int i = 0; i < grains; ++i) {
     Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
     FluidPath fluid = model.start_fluid(engine);
-    const PocketSite site{g.periodic() ? 0 : draw_bed_key(g, engine), 1};
-    const auto state = bed.settles(Vec2(0.0, 0.0), false, site, engine);
-    const BedPhase phase = bed.run(*state, fluid, engine);
+    // A pocket of the scene's bed: on the random bed, over sphere 1 of a bed drawn for the grain.
+    const PocketSite site{draw_bed_key(scene.bed.law.geometry, engine), 1};
+    const BedPhase phase = bed.run(*bed.settles(Vec2(0.0, 0.0), false, site, engine), fluid, engine);
     r.left += !phase.steps.empty() || phase.lifted_off;
     r.time += phase.rest_time;
     r.time2 += phase.rest_time * phase.rest_time;
@@ -76,6 +58,7 @@ Rests rests(const Scene& scene, int grains) {
   }
   return r;
 }
+int leaving(const Scene& scene, int grains) { return rests(scene, grains).left; }
 }  // namespace
 
 TEST_CASE("pockets: pivot angles from the truncated normal, its mean and spread", "[rolling]") {
