@@ -2,7 +2,7 @@
 # The threshold of motion of bed.entrainment = "moment-balance" (docs/model.md, "Pockets and rolling"): the
 # fraction of grains at rest in a pocket that leave it within bed.max_rest_time_D_ustar against tau*/tau*c,
 # for the sand scene, by build/bench_threshold; the table in OUT/threshold.txt, the figure in OUT/threshold.png.
-#   experiments/threshold.sh [OUT_DIR] [GRAINS]   (defaults out/figures, 200; ~2 min on 2 cores)
+#   experiments/threshold.sh [OUT_DIR] [GRAINS]   (defaults out/figures, 200; ~5 s)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 out=${1:-out/figures}
