@@ -17,10 +17,12 @@ no_temporaries() { ! find . -name '*.tmp-*' | grep -q . || bad "$1: temporaries 
 # 1. Each interrupt signal at a random time in run, trajectory and sweep: exit 128+N, no temporary.
 declare -A number=([INT]=2 [TERM]=15 [HUP]=1 [PIPE]=13 [USR1]=10 [ALRM]=14)
 commands=("run $scene --grains 200000 -q -o r.h5" "trajectory $scene --hops 1000000 -o t.csv"
-          "sweep $scene -q -o sw --set ensemble.hops=4 --set ensemble.burn_in=1 --vary ensemble.grains=8,9,10,200000")
+          "sweep $scene -q -o sw --set ensemble.hops=4 --set ensemble.burn_in=1 --vary ensemble.grains=8,9,10,200000"
+          "splash --incidence 30 --samples 20000000 -o s.csv" "splash --incidence 30 --samples 1000000000 --json")
+set -m  # job control: a background job of a script would start with SIGINT ignored, so a Ctrl-C never reached it
 for ((k = 0; k < trials; ++k)); do
   for signal in "${!number[@]}"; do
-    command=${commands[RANDOM % 3]}
+    command=${commands[RANDOM % ${#commands[@]}]}
     # shellcheck disable=SC2086
     "$cli" $command >/dev/null 2>err.txt & pid=$!
     sleep "0.$((RANDOM % 9 + 1))"
@@ -28,9 +30,10 @@ for ((k = 0; k < trials; ++k)); do
     [ "$status" -eq $((128 + number[$signal])) ] || [ "$status" -eq 0 ] || bad "SIG$signal to '$command': exit $status: $(cat err.txt)"
     no_temporaries "SIG$signal to '$command'"
     count[signals]=$((${count[signals]:-0} + 1))
-    rm -rf r.h5 t.csv
+    rm -rf r.h5 t.csv s.csv
   done
 done
+set +m
 
 # 2. SIGKILL a sweep at a random time, then resume: every point done, no temporary, index consistent.
 for ((k = 0; k < trials; ++k)); do

@@ -1,6 +1,7 @@
 """Corrupted copies of an ensemble file and of a sweep index through the analysis command line (part 5 of
-tests/stress/campaign.sh): `summary COPY` and `sweep DIR/index.h5 --csv`, called as main() here (the readers read
-each file in their child process) and, for every tenth copy, as `python3 -m saltation.analysis` in its own process.
+tests/stress/campaign.sh): `summary COPY` and `sweep DIR/index.h5 --csv`, called as main(argv, isolate=True) here
+(each file read in a child process, as the command line reads) and, for every tenth copy, as
+`python3 -m saltation.analysis` in its own process.
 Each must exit 0 or 2 with at most one line on stderr: a signal, a hang (120 s), another exception or more lines is a
 failure, printed with the copy's seed. Prints the counts.
 
@@ -40,7 +41,7 @@ def in_process(argv):
     signal.alarm(120)
     try:
         with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
-            code = main(argv)
+            code = main(argv, isolate=True)
     except Exception as e:  # noqa: BLE001 -- what the campaign looks for
         return None, f"{type(e).__name__}: {e}"
     finally:
@@ -73,8 +74,9 @@ def main_fuzz(ensemble: str, sweep_dir: str, copies: int, work: str) -> int:
         argv = ["summary", path] if which == "ensemble" else ["sweep", path, "--csv", os.path.join(work, "t.csv"),
                                                                "-o", os.path.join(work, "t.png")]
         code, err = (as_command if seed % 10 == 9 else in_process)(argv)
-        key = f"{which} exit {code}"
-        counts[key] = counts.get(key, 0) + 1
+        for key in [f"{which} exit {code}"] + [f"{which}: libhdf5 {what}" for what in ("crashed", "was still reading")
+                                                if f"libhdf5 {what}" in err]:
+            counts[key] = counts.get(key, 0) + 1
         if code not in (0, 2) or err.count("\n") > 1:
             failures += 1
             print(f"FAIL: seed {seed} ({which}): exit {code}: {err[:300]!r}")
