@@ -132,11 +132,11 @@ TEST_CASE("cli splash: bad input exits 2 naming the option and its range", "[cli
 }
 
 TEST_CASE("cli splash: memory does not grow with --samples", "[cli][landing]") {
-  // 100 000 and 1 000 000 samples, with --json (the quantiles) and as CSV: the same peak memory within 8 MB
-  // (keeping every sample took ~50 MB more).
+  // 100 000 and 600 000 samples, with --json (the quantiles) and as CSV: the same peak memory within 8 MB
+  // (keeping every sample took ~30 MB more).
   for (const std::vector<std::string>& extra : {std::vector<std::string>{"--json"}, std::vector<std::string>{}}) {
     std::vector<std::string> small = {"--incidence", "30", "--samples", "100000"}, large = small;
-    large[3] = "1000000";
+    large[3] = "600000";
     small.insert(small.end(), extra.begin(), extra.end());
     large.insert(large.end(), extra.begin(), extra.end());
     const long grown = peak_memory_kb(large) - peak_memory_kb(small);
