@@ -36,18 +36,29 @@ struct TempDir {
   }
 };
 
-// Default sand grain in a log-law flow, u* = 0.035 m/s, k_s = D, zero plane 0.25 D below the crest.
+// The paper's bed (section 4.1): the regular row, a deposited grain restarting at once. The flight tests land on
+// its contact plane, where their closed forms hold.
+inline Scene paper_bed(Scene s) {
+  s.bed.law.geometry.kind = BedGeometryKind::Regular;
+  s.bed.entrainment = EntrainmentLaw::Fixed;
+  return s;
+}
+// The scene-file overrides of the same.
+inline const char* const kPaperBed[] = {"bed.geometry=regular", "bed.entrainment=fixed"};
+
+// Default sand grain in a log-law flow, u* = 0.035 m/s, k_s = D, zero plane 0.25 D below the crest, on the paper's
+// bed.
 inline Scene sand_log_law() {
-  Scene s;
+  Scene s = paper_bed(Scene{});
   s.flow.shear_velocity = 0.035;
   s.flow.roughness_height = s.sediment.diameter;
   s.flow.zero_plane_depth = 0.25 * s.sediment.diameter;
   return s;
 }
 
-// A uniform flow of 0.2 m/s, 1 m deep, with Stokes drag and no lift: the closed-form test flows.
+// A uniform flow of 0.2 m/s, 1 m deep, with Stokes drag and no lift, on the paper's bed: the closed-form test flows.
 inline Scene uniform_stokes_flow() {
-  Scene s;
+  Scene s = paper_bed(Scene{});
   s.flow.profile = Profile::Uniform;
   s.flow.velocity = 0.2;
   s.flow.depth = 1.0;

@@ -247,8 +247,7 @@ SceneKey restitution_model_key() {
   return k;
 }
 
-// Whether the scene's flow has turbulent fluctuations. Looked up by name: flow.turbulence
-// is declared before the bed keys, so its value is stored when bed.entrainment's default is derived.
+// Whether the scene's flow has turbulent fluctuations. Looked up by name (the flow keys are declared apart).
 bool turbulence_on(const Scene& s) {
   const SceneKey* key = find_key("flow.turbulence");
   const std::optional<KeyValue> v = key ? key->value(s) : std::nullopt;
@@ -288,7 +287,7 @@ void pocket_keys(std::vector<SceneKey>& keys) {
 }
 
 void entrainment_keys(std::vector<SceneKey>& keys) {
-  keys.push_back(derived(
+  keys.push_back(
       choice<EntrainmentLaw>(
           "bed.entrainment",
           {{"fixed", EntrainmentLaw::Fixed},
@@ -300,10 +299,7 @@ void entrainment_keys(std::vector<SceneKey>& keys) {
           "when the fluid forces' moment about its pivot beats the submerged weight's (Wiberg & Smith 1987, Diplas "
           "et al. 2008), rolls from pocket to pocket and lifts off or stops; a rebound that cannot clear the next "
           "pocket's rim rolls or deposits (docs/model.md)",
-          [](auto& s) -> auto& { return s.bed.entrainment; }),
-      "turbulent when flow.turbulence is not none, else fixed", [](Scene& s) {
-        s.bed.entrainment = turbulence_on(s) ? EntrainmentLaw::Turbulent : EntrainmentLaw::Fixed;
-      }));
+          [](auto& s) -> auto& { return s.bed.entrainment; }));
   keys.push_back(number("bed.max_rest_time_D_ustar", "D/u*", positive(),
                         "longest rest of a deposited grain (bed.entrainment = turbulent); a grain still at rest then "
                         "stays there (counted as stayed_at_rest)",

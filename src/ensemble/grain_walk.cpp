@@ -35,7 +35,10 @@ void measure(Hop& hop, const Scene& scene, double takeoff, double bed_level) {
   const bool splashed = f.status == FlightStatus::Landed;  // splash computed Theta_in
   v[static_cast<int>(Quantity::IncidenceAngle)] =
       (splashed ? hop.rebound.incidence : incidence_angle(f.impact_velocity)) * degrees_per_radian;
-  v[static_cast<int>(Quantity::CollisionAngle)] = hop.rebound.alpha * degrees_per_radian;
+  // alpha in [-90, 270) degrees: a contact below the struck grain's upstream equator (random bed) stays next to 180.
+  double alpha = std::fmod(hop.rebound.alpha + 0.5 * pi, 2.0 * pi);
+  alpha = (alpha < 0.0 ? alpha + 2.0 * pi : alpha) - 0.5 * pi;
+  v[static_cast<int>(Quantity::CollisionAngle)] = alpha * degrees_per_radian;
   v[static_cast<int>(Quantity::Velocity)] = f.mean_velocity / u_star;
   v[static_cast<int>(Quantity::HeightCentre)] = f.height / D + 0.5;  // the centre is D/2 above the lowest point
   v[static_cast<int>(Quantity::HeightMeanBed)] = f.height / D - bed_level;
@@ -67,6 +70,15 @@ Vec2 rest(Hop& hop, const Entrainment& entrainment, FluidPath& fluid, Engine& en
 }
 }  // namespace
 
+std::int64_t detail::highest_near(const BedGeometry& g, std::uint64_t key, std::int64_t k) {
+  for (;;) {
+    const double y = random_bed_sphere(g, key, k).y;
+    if (random_bed_sphere(g, key, k + 1).y > y) ++k;
+    else if (random_bed_sphere(g, key, k - 1).y > y) --k;
+    else return k;
+  }
+}
+
 namespace {
 // g' = (s - 1) g / (s + C_m): the submerged weight per unit inertia (grain and added mass), m/s^2.
 double reduced_gravity(const Scene& scene) {
@@ -78,9 +90,8 @@ double reduced_gravity(const Scene& scene) {
 BedPlace detail::initial_place(const BedLaw& bed, Engine& engine) {
   if (bed.geometry.periodic())
     return bed.angle_pdf == CollisionAnglePdf::LandingPosition ? random_bed_place(engine) : BedPlace{};
-  // On top of sphere 0: a takeoff from a pocket could point into a taller neighbour.
   const std::uint64_t key = draw_bed_key(bed.geometry, engine);
-  const BedSphere crest = random_bed_sphere(bed.geometry, key, 0);
+  const BedSphere crest = random_bed_sphere(bed.geometry, key, highest_near(bed.geometry, key, 0));
   return {crest.y + 1.0, -crest.x, key};
 }
 
@@ -113,7 +124,13 @@ Rebound GrainWalk::splash_landed(const Flight& flight) {
   const double rise = (sphere(k + 1).y + 1.0 - at.y) * scene_.sediment.diameter;
   if (r.continues && rise > 0.0 && r.velocity.y() * r.velocity.y() < 2.0 * reduced_gravity(scene_) * rise)
     r.continues = false;
-  if (!r.continues) at = pocket_centre(struck, sphere(k + 1));  // a deposit: the pocket downstream
+  // A deposit rests in the pocket downstream. Restarted at a given velocity (bed.entrainment fixed or turbulent) it
+  // takes off from a crest, as the first takeoff does: from the pocket such a velocity could point into a taller
+  // neighbour.
+  if (!r.continues) {
+    const BedSphere crest = sphere(highest_near(bed.geometry, flight.end.key, k + 1));
+    at = entrainment_.pockets() ? pocket_centre(struck, sphere(k + 1)) : BedSphere{crest.x, crest.y + 1.0};
+  }
   place_ = place_at(flight.end, at.x, at.y, false);
   return r;
 }

@@ -9,8 +9,13 @@
 namespace saltation::detail {
 
 // The place of a grain's first takeoff: a landing-position grain over a random phase of the regular row; on the
-// random bed, on top of sphere 0 of a bed drawn for the grain.
+// random bed, on the crest of the sphere highest_near(0) of a bed drawn for the grain.
 BedPlace initial_place(const BedLaw& bed, Engine& engine);
+
+// The random bed's sphere reached from sphere k by climbing to the higher neighbour until neither is higher: its
+// crest lies outside every other contact circle (spheres two apart are more than D apart), so any upward takeoff
+// from it leaves the bed.
+std::int64_t highest_near(const BedGeometry& g, std::uint64_t key, std::int64_t k);
 
 // One grain's walk over its hops, taken apart so that the engine's lanes can fly them (schedule.cpp): the next
 // takeoff, then land() with the flight.

@@ -142,9 +142,14 @@ struct PocketBed::Motion {
 
   FluidSample sample(double at) const { return bed.turbulence_ ? fluid.at(at) : FluidSample{}; }
   // The normal reaction and the tangential acceleration on the arc now, for the fluid sample s.
-  void forces(const FluidSample& s, double& reaction, double& accel) const {
+  // `leaves`: the reaction is negative under the force on the exposed grain as well (the flight's force, with no
+  // bed.exposure shielding), so that the flight from the lift-off moves away from the pivot grain.
+  void forces(const FluidSample& s, double& reaction, double& accel, bool& leaves) const {
     const Vec2 f = bed.force(centre_height(st), st.speed * tangent(st.beta), s);
-    reaction = -bed.free_mass_ * st.speed * st.speed - f.dot(normal(st.beta));
+    const Vec2 weight(0.0, bed.weight_), exposed = (f + weight) / bed.exposure_ - weight;
+    const double centripetal = bed.free_mass_ * st.speed * st.speed;
+    reaction = -centripetal - f.dot(normal(st.beta));
+    leaves = reaction < 0.0 && -centripetal - exposed.dot(normal(st.beta)) < 0.0;
     const double ft = f.dot(tangent(st.beta)), resist = bed.friction_ * std::max(reaction, 0.0);
     if (st.speed != 0.0) accel = (ft - std::copysign(resist, st.speed)) / bed.rolling_mass_;
     else if (ft > resist) accel = (ft - resist) / bed.rolling_mass_;
@@ -223,8 +228,9 @@ bool PocketBed::Motion::cross() {
 // One semi-implicit Euler step on the arc; true when the grain lifted off.
 bool PocketBed::Motion::step(double dt) {
   double reaction, accel;
-  forces(sample(t), reaction, accel);
-  if (reaction < 0.0 && st.speed > 0.0 && st.beta > 0.0) {
+  bool leaves;
+  forces(sample(t), reaction, accel, leaves);
+  if (leaves && st.speed > 0.0 && st.beta > 0.0) {
     lift_off(st.speed * tangent(st.beta));
     return true;
   }
@@ -433,7 +439,8 @@ bool PocketBed::meets_next(const ArcState& s) const {
 
 Vec2 PocketBed::centre(const ArcState& s) const {
   const double x = geometry_.periodic() ? 0.0 : random_bed_sphere(geometry_, s.key, s.sphere).x;
-  Vec2 c(x - std::sin(s.beta), s.base - 0.5 + std::cos(s.beta));
+  constexpr double kClear = 1.0 + 1e-9;  // off the contact circle: the flight starts cleared of the pivot
+  Vec2 c(x - kClear * std::sin(s.beta), s.base - 0.5 + kClear * std::cos(s.beta));
   if (geometry_.periodic()) return c;
   const BedSphere up = random_bed_sphere(geometry_, s.key, s.sphere - 1);
   const double dx = c.x() - up.x;

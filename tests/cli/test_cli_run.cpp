@@ -158,14 +158,16 @@ TEST_CASE("saltation trajectory: JSON hops, CSV with step and dense rows, bad ta
     CHECK_THAT(json.out, Catch::Contains(key));
   CHECK(dir.entries() == 0);  // --json without -o writes no trajectory
 
-  const Result csv = dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2,2 --hops 2 -o t.csv");
+  // On the regular bed: the first takeoff from the contact plane, y = D/2.
+  const Result csv = dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2,2 --hops 2 --set bed.geometry=regular -o t.csv");
   REQUIRE(csv.exit_code == 0);
   const std::string text = slurp(dir.path / "t.csv");
   CHECK(text.rfind("t,x,y,u,v,hop,kind\n", 0) == 0);
   CHECK_THAT(text, Catch::Contains(",0,step\n"));
   CHECK_THAT(text, Catch::Contains(",1,dense\n"));
   // Deterministic: the same command gives the same file.
-  REQUIRE(dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2,2 --hops 2 -o u.csv").exit_code == 0);
+  REQUIRE(dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2,2 --hops 2 --set bed.geometry=regular -o u.csv").exit_code ==
+          0);
   CHECK(slurp(dir.path / "u.csv") == text);
 
   CHECK(dir.sh("$CLI trajectory $SCENE --takeoff-ustar 2 -o v.csv").exit_code == 2);

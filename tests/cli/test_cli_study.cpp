@@ -211,6 +211,7 @@ TEST_CASE("sweep: --grains, --hops, --seed as run, integer keys exact, warnings 
   SweepDir dir("shortcuts");
   const Outcome r = dir.cli("sweep " + std::string(SALTATION_SOURCE_DIR) +
                             "/experiments/default.toml -o out --grains 8 --hops 4 --set ensemble.burn_in=1 "
+                            "--set bed.entrainment=fixed "
                             "--vary flow.transport_stage=0.5,2 --vary ensemble.seed=1000000000000001:1000000000000002:1");
   INFO(r.err);
   REQUIRE(r.exit_code == 0);

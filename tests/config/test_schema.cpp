@@ -253,10 +253,9 @@ TEST_CASE("validator hop_count_fits", "[schema][validator]") {
 TEST_CASE("validator entrainment_needs_turbulence", "[schema][validator]") {
   check_validator("entrainment_needs_turbulence", minimal, {"bed.entrainment=turbulent"},
                   "bed.entrainment = \"turbulent\" needs turbulent fluctuations: set flow.turbulence");
-  CHECK(parse_scene(minimal, {}).bed.entrainment == EntrainmentLaw::Fixed);  // no turbulence: the fixed rule
-  // With flow.turbulence on, the turbulent law is the default.
-  if (find_key("flow.turbulence"))
-    CHECK(parse_scene(minimal, {"flow.turbulence=nezu-nakagawa"}).bed.entrainment == EntrainmentLaw::Turbulent);
+  // moment-balance is the default, with or without turbulence.
+  CHECK(parse_scene(minimal, {}).bed.entrainment == EntrainmentLaw::MomentBalance);
+  CHECK(parse_scene(minimal, {"flow.turbulence=nezu-nakagawa"}).bed.entrainment == EntrainmentLaw::MomentBalance);
 }
 
 TEST_CASE("validator pivot_angles_ordered: min + 1 <= max, min <= mean <= max", "[schema][validator]") {

@@ -27,8 +27,10 @@ using namespace saltation;
 namespace {
 const double kDeg = 180.0 / M_PI;
 
+// The default scene on the paper's regular bed with turbulent entrainment, at a small size.
 Scene small_scene(std::vector<std::string> extra = {}) {
-  std::vector<std::string> overrides = {"ensemble.grains=24", "ensemble.hops=20", "ensemble.burn_in=3"};
+  std::vector<std::string> overrides = {"bed.geometry=regular", "bed.entrainment=turbulent", "ensemble.grains=24",
+                                        "ensemble.hops=20", "ensemble.burn_in=3"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", overrides);
 }
@@ -584,7 +586,8 @@ TEST_CASE("a grazing takeoff never flies a zero-length hop: the walk recovers or
   // step dipped below the plane and rose again, so the hop landed at its takeoff and the splash, hit from below,
   // returned the same velocity for every later hop (duration 0, length 0, incidence -0.037 degrees).
   const Scene scene = load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml",
-                                 {"integrator.rtol=1e-3", "integrator.atol=1e-6", "bed.entrainment=\"turbulent\""});
+                                 {"integrator.rtol=1e-3", "integrator.atol=1e-6", "bed.geometry=regular",
+                                  "bed.entrainment=\"turbulent\""});
   const SaltationModel model(scene);
   Engine engine = make_stream(scene.ensemble.seed, 2905);
   std::vector<Hop> hops;

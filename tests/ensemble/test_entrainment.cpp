@@ -37,10 +37,12 @@ FluidPath resting_path(Engine& engine) {
 // P(X > 0, Y > 0) for standard normals with correlation r (Sheppard).
 double orthant(double r) { return 0.25 + std::asin(r) / (2.0 * M_PI); }
 
-// The default scene at a reduced size, with turbulence in the flight when `turbulent` is set, without it otherwise.
+// The default scene on the regular bed at a reduced size, with turbulence in the flight and turbulent entrainment
+// when `turbulent` is set, without either otherwise.
 Scene default_scene_of(std::uint64_t grains, std::vector<std::string> extra = {}, bool turbulent = true) {
-  std::vector<std::string> overrides = {"ensemble.grains=" + std::to_string(grains),
-                                        turbulent ? "flow.turbulence=nezu-nakagawa" : "flow.turbulence=none"};
+  std::vector<std::string> overrides = {"ensemble.grains=" + std::to_string(grains), "bed.geometry=regular",
+                                        turbulent ? "flow.turbulence=nezu-nakagawa" : "flow.turbulence=none",
+                                        turbulent ? "bed.entrainment=turbulent" : "bed.entrainment=fixed"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", overrides);
 }
@@ -197,7 +199,9 @@ constexpr Quantity kSpikeQuantities[] = {Quantity::Length, Quantity::Height, Qua
 // The default scene's recorded hops (400 grains), with the given law, as histograms of kSpikeQuantities; the
 // fixed law with the mean-flow flight, the turbulent one with turbulence in the flight when the scene has it.
 std::vector<Histogram> default_scene_histograms(EntrainmentLaw entrainment) {
-  Scene s = default_scene_of(400, {}, entrainment == EntrainmentLaw::Turbulent);
+  // Heights from 0, the regular bed's bound (largest_spike skips the two bins at each end).
+  Scene s = default_scene_of(400, {"histograms.height.min=0", "histograms.height.bins=100"},
+                             entrainment == EntrainmentLaw::Turbulent);
   s.bed.entrainment = entrainment;
   const SaltationModel model(s);
   const Entrainment law(s, model.turbulence());

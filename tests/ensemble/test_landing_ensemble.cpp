@@ -16,7 +16,8 @@ using namespace saltation;
 
 namespace {
 Scene landing_scene(std::vector<std::string> extra = {}) {
-  std::vector<std::string> overrides = {"bed.collision_angle_pdf=landing-position", "ensemble.grains=24",
+  std::vector<std::string> overrides = {"bed.geometry=regular", "bed.entrainment=turbulent",
+                                        "bed.collision_angle_pdf=landing-position", "ensemble.grains=24",
                                         "ensemble.hops=20", "ensemble.burn_in=3"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", overrides);

@@ -22,7 +22,7 @@ using namespace saltation;
 namespace {
 Scene mean_flow_scene(std::vector<std::string> extra = {}) {
   std::vector<std::string> overrides = {"ensemble.grains=40", "ensemble.hops=20", "ensemble.burn_in=3",
-                                        "flow.turbulence=none"};
+                                        "flow.turbulence=none", "bed.geometry=regular", "bed.entrainment=fixed"};
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", overrides);
 }

@@ -114,7 +114,8 @@ TEST_CASE("a run's histogram warnings: none on the default scene, one for a rang
 
 TEST_CASE("a run whose grains all leave the water records no hop and says why, with the outcomes", "[warnings]") {
   // The mean flow: with the turbulence seen a few first hops come down before the grain leaves.
-  const Scene scene = small({"flow.depth=0.0011", "flow.transport_stage=20", "flow.turbulence=none"});
+  const Scene scene = small({"flow.depth=0.0011", "flow.transport_stage=20", "flow.turbulence=none",
+                             "bed.geometry=regular", "bed.entrainment=fixed"});
   const EnsembleResult r = run_ensemble(scene);
   REQUIRE(r.outcomes[static_cast<int>(Outcome::AboveSurface)] == 40);
   CHECK_THROWS_WITH(require_recorded_hops(r), Catch::Contains("the grains left the water") &&

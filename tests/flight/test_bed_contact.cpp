@@ -58,7 +58,7 @@ double ray_entry(const Vec2& p, const Vec2& d, const Vec2& c) {
 // The mean flow: these tests compare one deterministic path flown twice.
 Scene landing_scene() {
   Scene s = load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml",
-                       {"bed.collision_angle_pdf=landing-position", "flow.turbulence=none"});
+                       {"bed.geometry=regular", "bed.collision_angle_pdf=landing-position", "flow.turbulence=none"});
   return s;
 }
 }  // namespace

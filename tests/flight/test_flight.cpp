@@ -24,7 +24,7 @@ using namespace saltation;
 
 namespace {
 Scene uniform_stokes(double rtol) {
-  Scene s;
+  Scene s = testing::paper_bed(Scene{});
   s.flow.profile = Profile::Uniform;
   s.flow.velocity = 0.2;
   s.flow.shear_velocity = 0.0;
@@ -543,7 +543,7 @@ TEST_CASE("Basset auto: what it skips changes the mean hop length by less than i
   // Sand D = 1 mm saltating in air at u* = 0.5 m/s (|F_B|/|F_D| ~ 0.008): auto leaves Basset out.
   // Fly the same takeoffs with it forced on. (Gravel of 10 mm in water, ratio 0.06, would fail this:
   // Basset changes its mean hop length by 7 %, 4 standard errors of 1000 hops; docs/flight.md.)
-  Scene s;
+  Scene s = testing::paper_bed(Scene{});
   s.sediment.diameter = 1e-3;
   s.fluid.density = 1.2;
   s.fluid.kinematic_viscosity = 1.5e-5;

@@ -29,9 +29,11 @@ namespace fs = std::filesystem;
 using saltation::testing::TempDir;
 
 namespace {
+// The default scene on the regular bed with turbulent entrainment (the rest records).
 Scene small_scene() {
   return load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml",
-                    {"ensemble.grains=16", "ensemble.hops=10", "ensemble.burn_in=2", "ensemble.seed=42"});
+                    {"ensemble.grains=16", "ensemble.hops=10", "ensemble.burn_in=2", "ensemble.seed=42",
+                     "bed.geometry=regular", "bed.entrainment=turbulent"});
 }
 
 // A statistic of version 3: a scalar dataset.

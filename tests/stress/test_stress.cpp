@@ -50,9 +50,11 @@ void check_ensemble(const Scene& scene, const EnsembleResult& r) {
   CHECK(std::accumulate(r.outcomes.begin(), r.outcomes.end(), std::uint64_t{0}) == r.hops_flown);
   CHECK(r.hops_flown <= planned);
   // A grain ends early only with an outcome that ends it (at most one per grain): above the surface,
-  // suspended, a step failure, no takeoff, or a deposition under bed.on_failure = "stop".
+  // suspended, a step failure, no takeoff, a deposition under bed.on_failure = "stop", or a deposited grain that
+  // stays at rest.
   std::uint64_t ending = r.hops_flown - r.outcomes[static_cast<int>(Outcome::Rebound)];
-  if (scene.bed.on_failure == FailurePolicy::Reentrain) ending -= r.outcomes[static_cast<int>(Outcome::Deposition)];
+  if (scene.bed.on_failure == FailurePolicy::Reentrain)
+    ending -= r.outcomes[static_cast<int>(Outcome::Deposition)] - r.rest.stayed_at_rest;
   CHECK(ending <= scene.ensemble.grains);
   CHECK((r.hops_flown == planned || ending > 0));
   CHECK(r.steps <= r.hops_flown * scene.integrator.max_steps);
@@ -166,7 +168,9 @@ TEST_CASE("stress: single flights at tolerances 1e-3 ... 1e-12, grazing takeoffs
 }
 
 TEST_CASE("stress: 10^6 hops on one grain, every hop counted and finite", "[stress]") {
-  const Scene scene = stress_scene(0.5, {"flow.turbulence=\"none\"", "integrator.rtol=1e-4", "integrator.atol=1e-7"});
+  // The fixed restart: a grain that may stay at rest would end the walk.
+  const Scene scene = stress_scene(0.5, {"flow.turbulence=\"none\"", "integrator.rtol=1e-4", "integrator.atol=1e-7",
+                                         "bed.entrainment=fixed"});
   const SaltationModel model(scene);
   Engine engine = make_stream(scene.ensemble.seed, 0);
   const std::uint64_t hops = scaled(1e6);

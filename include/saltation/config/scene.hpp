@@ -84,9 +84,11 @@ struct BedCollision {
   // restitution, friction, friction law, mass ratio, entrainment limit (in m/s here). e = 0.75 and f = 0.1 with
   // the Coulomb law: natural sand and gravel in water (docs/model.md "Defaults and their sources"); the
   // paper's figure values e = 1, f = 0 are what `saltation bed` defaults to.
-  BedLaw law{{0.75, 0.1, FrictionLaw::Coulomb}, 500.0, 0.0};
+  // The random bed (bed.geometry) and moment-balance entrainment: grains rest, roll and lift off from pockets of a
+  // bed of random elevations (docs/model.md "Bed geometry", "Pockets and rolling").
+  BedLaw law{{0.75, 0.1, FrictionLaw::Coulomb}, 500.0, 0.0, CollisionAnglePdf::Uniform, {BedGeometryKind::Random}};
   FailurePolicy on_failure = FailurePolicy::Reentrain;
-  EntrainmentLaw entrainment = EntrainmentLaw::Fixed;  // the schema's default follows flow.turbulence
+  EntrainmentLaw entrainment = EntrainmentLaw::MomentBalance;
   double max_rest_time = 1.0e4;  // D/u*: a grain at rest longer stays there (key: bed.max_rest_time_D_ustar)
   // bed.entrainment = moment-balance: the pockets' pivot angles (bed.pivot_angle_*_deg), the rolling resistance
   // and the fluctuation, in standard deviations, at which the median pocket balances at tau*c (docs/model.md).
