@@ -159,7 +159,9 @@ TEST_CASE("defaults that follow from other keys", "[scene]") {
   CHECK(s.histograms.at("height").max == 10.0);
   CHECK(s.histograms.at("takeoff_angle").max == 90.0);
   CHECK(s.histograms.at("incidence_angle").max == 180.0);
-  CHECK(s.histograms.at("collision_angle").max == 180.0);
+  CHECK(s.histograms.at("collision_angle").max == 270.0);
+  CHECK(s.histograms.at("incidence_angle").min == -90.0);  // impacts from below on the random bed
+  CHECK(s.histograms.at("height").min == -1.0);            // hops below the mean crest
   CHECK(s.histograms.at("velocity").max == 20.0);
   CHECK(s.histograms.at("duration").max == Approx(20.0 * D / 0.03));  // 20 D/u*, in s
   // A doubled grain diameter doubles the default roughness and zero plane with it.

@@ -473,8 +473,10 @@ TEST_CASE("joint statistics: incidence of a rebound x takeoff of the grain's nex
     CHECK(in + j.histogram.outside == j.moments.n);  // n: the finite pairs
     CHECK(j.histogram.nonfinite == 0);
   }
-  // The first pair's cell holds it: incidence bins of 1 deg from 0, takeoff bins of 1 deg from 0.
-  const auto cell = static_cast<std::size_t>(incidence[0]) * 90 + static_cast<std::size_t>(takeoff[0]);
+  // The first pair's cell holds it: incidence bins of 1 deg from the histogram's minimum, takeoff bins of 1 deg
+  // from 0.
+  const double lowest = histogram_spec(scene, Quantity::IncidenceAngle).min;
+  const auto cell = static_cast<std::size_t>(incidence[0] - lowest) * 90 + static_cast<std::size_t>(takeoff[0]);
   CHECK(it.histogram.counts[cell] >= 1);
   for (int j = 0; j < kJointCount; ++j) {
     CHECK(a.joint[j].histogram.counts == b.joint[j].histogram.counts);
@@ -565,7 +567,7 @@ TEST_CASE("threads beyond the batches are not started, histograms above 1 GiB fa
   const Scene wide = small_scene({"histograms.length.bins=1000000"});
   CHECK_THROWS_AS(run_ensemble(wide, one), InputError);
   CHECK_THROWS_WITH(run_ensemble(wide, one),
-                    Catch::StartsWith("histograms.length.bins = 1000000: the histograms of 1 thread(s) would take 1.5") &&
+                    Catch::StartsWith("histograms.length.bins = 1000000: the histograms of 1 thread(s) would take 1.6") &&
                         Catch::Contains("GiB") && Catch::Contains("above the limit of 1 GiB"));
   CHECK_NOTHROW(run_ensemble(small_scene({"histograms.length.bins=10000"}), one));  // 7.5 MiB per copy
 }

@@ -168,9 +168,10 @@ TEST_CASE("stress: single flights at tolerances 1e-3 ... 1e-12, grazing takeoffs
 }
 
 TEST_CASE("stress: 10^6 hops on one grain, every hop counted and finite", "[stress]") {
-  // The fixed restart: a grain that may stay at rest would end the walk.
+  // The paper's bed with the fixed restart: a grain may stay at rest in a pocket, and on the random bed a rebound
+  // in contact with two bed grains can end it as no_takeoff (about once in 5e4 hops).
   const Scene scene = stress_scene(0.5, {"flow.turbulence=\"none\"", "integrator.rtol=1e-4", "integrator.atol=1e-7",
-                                         "bed.entrainment=fixed"});
+                                         "bed.entrainment=fixed", "bed.geometry=regular"});
   const SaltationModel model(scene);
   Engine engine = make_stream(scene.ensemble.seed, 0);
   const std::uint64_t hops = scaled(1e6);
