@@ -97,10 +97,11 @@ def cli():
 
 @pytest.fixture(scope="session")
 def run(cli, tmp_path_factory):
-    """A small ensemble file and the JSON summary the CLI printed for it."""
+    """A small ensemble file and the JSON summary the CLI printed for it: every grain flies all its hops (the
+    fixed restart: no grain stays at rest), so it records 300 x 10."""
     path = str(tmp_path_factory.mktemp("ensemble") / "small.h5")
     done = subprocess.run([cli, "run", SCENE, "--grains", "300", "--hops", "10", "--seed", "5", "-o", path,
-                           "--json"], check=True, capture_output=True, text=True)
+                           "--set", "bed.entrainment=fixed", "--json"], check=True, capture_output=True, text=True)
     return path, json.loads(done.stdout)
 
 
@@ -115,9 +116,10 @@ def sampled(cli, tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def trajectory(cli, tmp_path_factory):
-    """A three-hop trajectory file and the JSON summary the CLI printed for it."""
+    """A three-hop trajectory file on the regular bed (the bed `plot` draws) and the JSON summary the CLI printed."""
     path = str(tmp_path_factory.mktemp("trajectory") / "hop.h5")
-    done = subprocess.run([cli, "trajectory", SCENE, "--takeoff-ustar", "2,2", "--hops", "3", "-o", path, "--json"],
+    done = subprocess.run([cli, "trajectory", SCENE, "--takeoff-ustar", "2,2", "--hops", "3", "--set",
+                           "bed.geometry=regular", "-o", path, "--json"],
                           check=True, capture_output=True, text=True)
     return path, json.loads(done.stdout)
 

@@ -213,17 +213,17 @@ BROKEN_ENSEMBLES = {
     "quantity a dataset": (_replace("hops/length", np.zeros(3)), "/hops/length is not a group"),
     "no counts": (_delete("hops/height/counts"), "missing dataset /hops/height/counts"),
     "no edges": (_delete("hops/height/edges"), "missing dataset /hops/height/edges"),
-    "counts as float": (_replace("hops/height/counts", np.zeros(100)), r"/hops/height/counts is float64\[100\]"),
+    "counts as float": (_replace("hops/height/counts", np.zeros(110)), r"/hops/height/counts is float64\[110\]"),
     "counts 2-D": (_replace("hops/height/counts", np.zeros((10, 10), np.uint64)), r"counts is uint64\[10, 10\]"),
-    "edges as integers": (_replace("hops/height/edges", np.arange(101, dtype=np.int64)), r"edges is int64\[101\]"),
-    "edges as long as counts": (_replace("hops/height/edges", np.arange(100.0)), "edges has 100 values, expected 101"),
-    "edges decreasing": (_replace("hops/height/edges", -np.arange(101.0)), "not 101 finite increasing values"),
+    "edges as integers": (_replace("hops/height/edges", np.arange(111, dtype=np.int64)), r"edges is int64\[111\]"),
+    "edges as long as counts": (_replace("hops/height/edges", np.arange(110.0)), "edges has 110 values, expected 111"),
+    "edges decreasing": (_replace("hops/height/edges", -np.arange(111.0)), "not 111 finite increasing values"),
     "no centres": (_delete("hops/height/centres"), "missing dataset /hops/height/centres"),
-    "centres as integers": (_replace("hops/height/centres", np.arange(100)), r"centres is int64\[100\]"),
-    "centres not midpoints": (_replace("hops/height/centres", np.arange(100.0)), "centres are not the midpoints"),
+    "centres as integers": (_replace("hops/height/centres", np.arange(110)), r"centres is int64\[110\]"),
+    "centres not midpoints": (_replace("hops/height/centres", np.arange(110.0)), "centres are not the midpoints"),
     "no bounds": (_delete("hops/height/bounds"), "missing dataset /hops/height/bounds"),
-    "bounds 1-D": (_replace("hops/height/bounds", np.zeros(200)), r"bounds is float64\[200\], expected float \[100, 2\]"),
-    "bounds not edges": (_replace("hops/height/bounds", np.ones((100, 2))), "bounds are not the pairs of edges"),
+    "bounds 1-D": (_replace("hops/height/bounds", np.zeros(220)), r"bounds is float64\[220\], expected float \[110, 2\]"),
+    "bounds not edges": (_replace("hops/height/bounds", np.ones((110, 2))), "bounds are not the pairs of edges"),
     "no units on centres": (_delete_attr("hops/height/centres", "units"),
                             "/hops/height/centres has no attribute 'units'"),
     "no long_name on counts": (_delete_attr("hops/height/counts", "long_name"),
@@ -251,7 +251,7 @@ BROKEN_ENSEMBLES = {
     "joint edges decreasing": (_replace("joint/length_height/x_edges", -np.arange(121.0)),
                                "/joint/length_height/x_edges are not finite increasing"),
     "joint r above 1": (_stat("joint/incidence_takeoff", "r", 1.5), "r = 1.5 is not a correlation coefficient"),
-    "joint counts as float": (_replace("joint/length_height/counts", np.zeros((120, 100))),
+    "joint counts as float": (_replace("joint/length_height/counts", np.zeros((120, 110))),
                               "/joint/length_height/counts is float64"),
     "scene_resolved not TOML": (_set("/", "scene_resolved", "[flow\ndepth = "), "scene_resolved is not TOML"),
     "counts renamed": (lambda f: f.move("hops/length/counts", "hops/length/count"),
@@ -648,7 +648,7 @@ def test_flipped_sign_and_exponent_of_a_moment_is_detected(run, tmp_path, capsys
         value = struct.pack("<d", getattr(q, moment))
         assert raw.count(value) >= 1
         offset = raw.index(value) + 7
-        if raw.count(value) > 1:  # the same number elsewhere (height and height_centre share std, stderr)
+        if raw.count(value) > 1:  # the same number elsewhere (the three heights share std, stderr)
             continue
         bad = _overwrite(path, tmp_path / "flipped.h5", offset, bytes([raw[offset] ^ 0xFF]))
         with pytest.raises(SaltationFileError, match=f"{moment} .*(is|outside)"):
@@ -656,4 +656,4 @@ def test_flipped_sign_and_exponent_of_a_moment_is_detected(run, tmp_path, capsys
         assert main(["summary", bad]) == 2
         assert f"/{name}: {moment}" in capsys.readouterr().err
         checked += 1
-    assert checked >= len(ens.quantities) - 2
+    assert checked >= len(ens.quantities) - 3

@@ -187,7 +187,7 @@ def test_batch_mean_is_the_files_mean_and_stderr(sand_run):
 
 
 def test_cut_rows_keep_fewer_and_higher_hops(sand_run):
-    rows = validation.cut_rows(sand_run, cuts=(0.0, 0.5))
+    rows = validation.cut_rows(sand_run, cuts=(-1.0, 0.5))  # -1: every hop, even below the random bed's crest
     kept = [float(r[2].rstrip(" %")) for r in rows]
     lowest = [float(r[5].split(" ± ")[0]) for r in rows]
     assert kept[0] == 100 and kept[1] < 100 and lowest[1] > lowest[0] and lowest[1] >= 0.5

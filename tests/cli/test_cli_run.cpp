@@ -487,9 +487,12 @@ TEST_CASE("SIGTERM stops a long trajectory: exit 143 'interrupted', and neither 
           "[cli][interrupt]") {
   WorkDir dir("trajectory-interrupt");
   for (const char* output : {"t.h5", "t.csv"}) {
-    // A million hops with Basset on run for minutes (writing ~10 MB/s); SIGTERM is handled as SIGINT.
-    const Result r = dir.sh(interrupt_once_started(
-        std::string("$CLI trajectory $SCENE --hops 1000000 --set forces.basset=on -o ") + output, "TERM"));
+    // A million hops with Basset on run for minutes (writing ~10 MB/s), the fixed restart keeping the grain on
+    // the move; SIGTERM is handled as SIGINT.
+    const Result r = dir.sh(interrupt_once_started(std::string("$CLI trajectory $SCENE --hops 1000000 --set "
+                                                               "forces.basset=on --set bed.entrainment=fixed -o ") +
+                                                       output,
+                                                   "TERM"));
     INFO(output << ": " << r.out << r.err);
     CHECK(r.out == "exit=143\n");
     CHECK(r.err == "saltation: interrupted by SIGTERM\n");

@@ -16,7 +16,7 @@ no_temporaries() { ! find . -name '*.tmp-*' | grep -q . || bad "$1: temporaries 
 
 # 1. Each interrupt signal at a random time in run, trajectory and sweep: exit 128+N, no temporary.
 declare -A number=([INT]=2 [TERM]=15 [HUP]=1 [PIPE]=13 [USR1]=10 [ALRM]=14)
-commands=("run $scene --grains 200000 -q -o r.h5" "trajectory $scene --hops 1000000 -o t.csv"
+commands=("run $scene --grains 200000 -q -o r.h5" "trajectory $scene --hops 1000000 --set bed.entrainment=fixed -o t.csv"
           "sweep $scene -q -o sw --set ensemble.hops=4 --set ensemble.burn_in=1 --vary ensemble.grains=8,9,10,200000"
           "splash --incidence 30 --samples 20000000 -o s.csv" "splash --incidence 30 --samples 1000000000 --json")
 set -m  # job control: a background job of a script would start with SIGINT ignored, so a Ctrl-C never reached it

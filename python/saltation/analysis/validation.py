@@ -185,7 +185,8 @@ def correlation_table(rows: List[dict]) -> List[List[str]]:
 
 
 # ---------------------------------------------------------------- hops a video would call saltation
-CUTS_D = (0.0, 0.1, 0.25, 0.5)  # lowest-point height thresholds (D); the sources' criterion is not known
+CUTS_D = (-1.0, 0.0, 0.1, 0.25, 0.5)  # lowest-point height thresholds (D; -1: every hop, the random bed's
+# lowest); the sources' criterion is not known
 
 
 def batch_mean(values, grain, grains: int, batches: int = BATCHES):
