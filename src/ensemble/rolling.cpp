@@ -71,7 +71,7 @@ PocketBed::PocketBed(const Scene& s, const OpenChannelTurbulence* turbulence)
   free_mass_ = rho_s + cm;
   rolling_mass_ = free_mass_ + 0.4 * rho_s;
   friction_ = s.bed.rolling_friction;
-  max_rest_ = s.bed.max_rest_time * u_star / velocity_scale_;
+  max_rest_ = s.bed.max_rest_time * velocity_scale_ / u_star;  // D/u* to D/U
   free_gravity_si_ = (rho_s - 1.0) * s.fluid.gravity * D / free_mass_;  // times D: v^2 per unit rim height
   exposure_ = calibrated_exposure(s);
   rest_sampling_ = s.bed.rest_sampling;

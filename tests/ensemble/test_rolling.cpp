@@ -243,3 +243,23 @@ TEST_CASE("quasi-stationary rests: the explicit walk's leaving share, rest time 
         CHECK(std::abs(fast.mean_speed() - walk.mean_speed()) <= 4.0 * std::hypot(fast.speed_error(), walk.speed_error()));
     }
 }
+
+TEST_CASE("a grain that never leaves its pocket rests bed.max_rest_time_D_ustar, in D/u*", "[rolling]") {
+  // Far below the threshold no grain leaves: each rest is the longest one, converted from D/u* to seconds.
+  for (const char* sampling : {"explicit", "quasi-stationary"}) {
+    const Scene scene = scene_of("default.toml", {"flow.transport_stage=0.2", "bed.max_rest_time_D_ustar=200",
+                                                   std::string("bed.rest_sampling=") + sampling});
+    const SaltationModel model(scene);
+    const PocketBed bed(scene, model.turbulence());
+    const double longest = 200.0 * scene.sediment.diameter / scene.flow.shear_velocity;  // s
+    for (int i = 0; i < 5; ++i) {
+      Engine engine = make_stream(scene.ensemble.seed, static_cast<std::uint64_t>(i));
+      FluidPath fluid = model.start_fluid(engine);
+      const PocketSite site{draw_bed_key(scene.bed.law.geometry, engine), 1};
+      const BedPhase phase = bed.run(*bed.settles(Vec2(0.0, 0.0), false, site, engine), fluid, engine);
+      INFO(sampling << " grain " << i);
+      REQUIRE_FALSE(phase.lifted_off);
+      CHECK(phase.rest_time == Approx(longest).epsilon(0.02));  // within a fluid sample (T_L / 2)
+    }
+  }
+}
