@@ -68,7 +68,10 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
     const char* name;
     std::vector<std::string> overrides;
   };
-  const std::vector<std::string> random_bed = {"bed.geometry=random"};
+  // The paper's bed (the regular row, turbulent entrainment; fixed without turbulence) under every case but the
+  // last two: the random bed with the same entrainment, and the default bed (random, moment-balance pockets).
+  const std::vector<std::string> random_bed = {"bed.geometry=random"}, default_bed = {"bed.geometry=random",
+                                                                                      "bed.entrainment=moment-balance"};
   const std::vector<Case> cases = {
       {"turbulence none, rtol 1e-6", {"flow.turbulence=none", "integrator.rtol=1e-6"}},
       {"turbulence none, rtol 1e-4", {"flow.turbulence=none", "integrator.rtol=1e-4", "integrator.atol=1e-7"}},
@@ -76,18 +79,23 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       {"turbulent (default), rtol 1e-6", {"integrator.rtol=1e-6"}},
       {"turbulent (default), rtol 1e-4", {"integrator.rtol=1e-4", "integrator.atol=1e-7"}},
       {"turbulent (default), default rtol", {}},
-      {"random bed (bed.geometry = random)", random_bed},
       {"Basset (Mei-Adrian), turbulent", {"forces.basset=on"}},
       {"Basset (Mei-Adrian), turbulence none", {"forces.basset=on", "flow.turbulence=none"}},
+      {"random bed (bed.geometry = random)", random_bed},
+      {"default bed (random, moment-balance)", default_bed},
   };
   std::printf("lane widths; hops/s and ns/eval per CPU-second of one thread\n");
   std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
               "x width1", "effic.", "cpu-eff.");
-  double regular_widest = 0.0, random_widest = 0.0;  // the default scene's and the random bed's, widest lanes
+  double regular_widest = 0.0, random_widest = 0.0, default_widest = 0.0;  // widest lanes
   for (const Case& c : cases) {
     double scalar = 0.0;  // the case's width 1: the ratio to it is blind to the machine's drift
     for (const int lanes : {1, 4, 0}) {
-      Scene scene = load_scene(scene_path, c.overrides);
+      std::vector<std::string> keys = {"bed.geometry=regular", "bed.entrainment=turbulent"};
+      if (std::find(c.overrides.begin(), c.overrides.end(), "flow.turbulence=none") != c.overrides.end())
+        keys[1] = "bed.entrainment=fixed";
+      keys.insert(keys.end(), c.overrides.begin(), c.overrides.end());
+      Scene scene = load_scene(scene_path, keys);
       if (lanes == 4 && !__builtin_cpu_supports("avx2")) continue;
       scene.integrator.lanes = lanes;
       size_to(scene, seconds);
@@ -95,6 +103,7 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       if (lanes == 1) scalar = one.hops_per_cpu_second;
       if (lanes == 0 && c.overrides.empty()) regular_widest = one.hops_per_cpu_second;
       if (lanes == 0 && c.overrides == random_bed) random_widest = one.hops_per_cpu_second;
+      if (lanes == 0 && c.overrides == default_bed) default_widest = one.hops_per_cpu_second;
       std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f\n", c.name, one.engine.c_str(),
                   one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
                   one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second),
@@ -103,7 +112,8 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
     }
   }
   std::printf("parallel efficiency target: effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n");
-  std::printf("random bed over the regular row, widest lanes, 1 thread: %.3f\n\n", random_widest / regular_widest);
+  std::printf("over the paper's bed, widest lanes, 1 thread: random bed %.3f, default bed %.3f\n\n",
+              random_widest / regular_widest, default_widest / regular_widest);
 }
 }  // namespace
 
