@@ -256,3 +256,16 @@ TEST_CASE("turbulent entrainment in run_ensemble: bit-identical for 1 and 2 thre
     CHECK(std::memcmp(&a.quantities[q].moments, &b.quantities[q].moments, sizeof(Moments)) == 0);
   }
 }
+
+// The default bed (random, moment-balance) on the default scene: no bin of length, height or takeoff angle holds
+// more than 3 times the mean of its four neighbours.
+TEST_CASE("spike criterion: the default bed piles no hops into one bin", "[entrainment][spikes]") {
+  const Scene s = load_scene(std::string(SALTATION_SOURCE_DIR) + "/experiments/default.toml", {"ensemble.grains=300"});
+  const EnsembleResult r = run_ensemble(s);
+  for (Quantity q : kSpikeQuantities) {
+    const double spike = largest_spike(r.stats(q).histogram.counts());
+    INFO(to_string(q) << ": " << spike);
+    CHECK(spike <= 3.0);
+    CHECK(spike > 1.0);  // bins with enough neighbours were compared
+  }
+}
