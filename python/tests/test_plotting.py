@@ -131,3 +131,17 @@ def test_a_long_path_has_no_legend_per_hop_and_a_bed_band(cli, tmp_path, capture
     assert ax.get_legend() is None and len(tr.outcomes) > plotting.MAX_LEGEND_HOPS
     assert not [p for p in ax.patches if type(p).__name__ == "Circle"]
     assert len(ax.lines) >= len(tr.outcomes)
+
+
+def test_plot_trajectory_on_the_random_bed_draws_a_band_not_the_regular_row(cli, tmp_path, captured):
+    """The file does not hold the random bed's spheres: the plot draws a band and says so, not the regular row."""
+    import subprocess
+    from matplotlib.patches import Circle
+    from conftest import SCENE
+    path = str(tmp_path / "random.h5")
+    subprocess.run([cli, "trajectory", SCENE, "--hops", "3", "--set", "bed.geometry=random", "-o", path],
+                   check=True, capture_output=True)
+    assert main(["plot", path, "-o", str(tmp_path)]) == 0
+    title, _, _, ax = captured["random_path.png"]["axes"][0]
+    assert "random bed" in title
+    assert not any(isinstance(p, Circle) for p in ax.patches)

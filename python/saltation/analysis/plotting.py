@@ -122,7 +122,8 @@ def plot_joint(ens, joint, path, pdf=False):
 
 def _bed(ax, x_min, x_max, spheres: bool):
     """The bed under the path: the crest at y = 0 and a row of spheres of diameter D below it (a band when
-    the axes are not at equal aspect, where spheres would be drawn as ellipses)."""
+    the axes are not at equal aspect, where spheres would be drawn as ellipses, and for the random bed, whose
+    spheres the file does not hold)."""
     if not spheres:
         ax.axhspan(-1.0, 0.0, facecolor="0.85", edgecolor="0.5", lw=0.5)
     for k in range(math.floor(x_min) - 1, math.ceil(x_max) + 2) if spheres else ():
@@ -143,8 +144,9 @@ def plot_path(tr, path, pdf=False):
     x, y = tr.points["x"] / scale, tr.points["y"] / scale
     span = max(float(x.max() - x.min()), 1.0) if len(x) else 1.0
     fig, ax = plt.subplots(figsize=(min(12.0, 2.0 + 0.5 * span), 3.2))
+    random_bed = tr.resolved.get("bed", {}).get("geometry") == "random"
     if scene:
-        _bed(ax, float(x.min()), float(x.max()), spheres=span <= MAX_EQUAL_ASPECT_D)
+        _bed(ax, float(x.min()), float(x.max()), spheres=span <= MAX_EQUAL_ASPECT_D and not random_bed)
     hop = tr.points.get("hop", np.zeros(len(x)))
     for k in np.unique(hop).astype(int):
         on = hop == k
@@ -159,7 +161,7 @@ def plot_path(tr, path, pdf=False):
     ax.set_ylabel(r"$y/D$ above the crest" if scene else r"$y$ [m]")
     if len(tr.outcomes) <= MAX_LEGEND_HOPS:
         ax.legend(ncol=min(4, max(len(tr.outcomes), 1)), loc="upper right")
-    ax.set_title(caption(tr, f"{len(tr.outcomes)} hops"))
+    ax.set_title(caption(tr, f"{len(tr.outcomes)} hops" + (", random bed (a band)" if random_bed else "")))
     return style.save(fig, path, pdf)
 
 
