@@ -44,11 +44,24 @@ long peak_memory_kb(const std::vector<std::string>& args) {
   std::vector<char*> raw;
   for (std::string& a : argv) raw.push_back(a.data());
   raw.push_back(nullptr);
+  // Under AddressSanitizer freed blocks wait in a quarantine (256 MB by default), which grows the peak with every
+  // short-lived allocation: without it the peak is the program's own.
+  std::vector<std::string> env;
+  std::string asan = "ASAN_OPTIONS=quarantine_size_mb=0";
+  for (char** e = environ; *e; ++e) {
+    const std::string var = *e;
+    if (var.rfind("ASAN_OPTIONS=", 0) == 0) asan = var + ":quarantine_size_mb=0";
+    else env.push_back(var);
+  }
+  env.push_back(asan);
+  std::vector<char*> raw_env;
+  for (std::string& e : env) raw_env.push_back(e.data());
+  raw_env.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), environ) == 0);
+  REQUIRE(posix_spawn(&pid, raw[0], &actions, nullptr, raw.data(), raw_env.data()) == 0);
   posix_spawn_file_actions_destroy(&actions);
   int status = 0;
   struct rusage usage {};
