@@ -3,7 +3,7 @@
 #   1. runs:        the validation scenes (experiments/validation/*.toml) at 1e4 grains x 50 hops, with
 #                   the per-hop samples the incidence-takeoff correlation and its uncertainty need;
 #   2. sensitivity: one `saltation sweep` per model parameter, for sand and gravel (15 mm);
-#   3. stage:       tau*/tau*c from 1.05 to 5 for sand and gravel (15 mm);
+#   3. stage:       tau*/tau*c from 0.5 to 5 for sand and gravel (15 mm);
 #   4. figures:     tables (markdown + CSV) and figures into docs/figures/validation/.
 #
 #   bash experiments/validate.sh [OUT_DIR]      # default out/validation; every run starts afresh
@@ -73,7 +73,10 @@ sensitivity() {  # one sweep per parameter; the scene's own value is one of the 
         sweep $m added_mass $size --vary forces.added_mass_coefficient=0.0,0.5,1.0
         sweep $m turbulence $size --vary flow.turbulence=none,nezu-nakagawa
         sweep $m splash_law $size --vary bed.collision_angle_pdf=uniform,landing-position
-        sweep $m entrainment $size --vary bed.entrainment=fixed,turbulent
+        sweep $m entrainment $size --vary bed.entrainment=fixed,turbulent,moment-balance
+        sweep $m bed_geometry $size --vary bed.geometry=regular,random
+        sweep $m elevation_sd $size --vary bed.elevation_sd_D=0.0,0.1,0.2,0.3
+        sweep $m pivot_angle $size --vary bed.pivot_angle_mean_deg=45,50,60,70
         sweep $m grain_collisions $size --vary grain_collisions.mode=none,mean-force,stochastic \
             --set grain_collisions.concentration=0.01
         # Basset: ~6x slower per hop; "off" is the scene's own value (the other sweeps' reference points)
@@ -81,12 +84,16 @@ sensitivity() {  # one sweep per parameter; the scene's own value is one of the 
     done
 }
 
-stage() {  # tau*/tau*c from just above the threshold of motion to 5
-    local stages=1.05,1.25,1.5,2.0,2.5,3.0,4.0,5.0
-    timed "stage sand" "${RUN[@]}" sweep "$SAND" --vary flow.transport_stage=$stages \
-        --set ensemble.grains="$(grains 2000)" --threads "$THREADS" --quiet -o "$OUT/stage/sand" > /dev/null
-    timed "stage gravel" "${RUN[@]}" sweep "$GRAVEL" --vary flow.transport_stage=$stages \
-        --set ensemble.grains="$(grains 1000)" --threads "$THREADS" --quiet -o "$OUT/stage/gravel" > /dev/null
+stage() {  # tau*/tau*c from below the threshold of motion to 5
+    local stages=0.5,0.7,1.05,1.25,1.5,2.0,2.5,3.0,4.0,5.0
+    # hops up to 5x the scenes' at tau*/tau*c = 5; a point where no grain left its pocket does not stop the others
+    local lengths=(--set histograms.length.min=-10 --set histograms.length.max=250 --set histograms.length.bins=520)
+    timed "stage sand" "${RUN[@]}" sweep "$SAND" --vary flow.transport_stage=$stages "${lengths[@]}" \
+        --set ensemble.grains="$(grains 2000)" --threads "$THREADS" --quiet -o "$OUT/stage/sand" > /dev/null ||
+        echo "validate.sh: a sand stage point did not finish (its error: $OUT/stage/sand/index.h5)" >&2
+    timed "stage gravel" "${RUN[@]}" sweep "$GRAVEL" --vary flow.transport_stage=$stages "${lengths[@]}" \
+        --set ensemble.grains="$(grains 1000)" --threads "$THREADS" --quiet -o "$OUT/stage/gravel" > /dev/null ||
+        echo "validate.sh: a gravel stage point did not finish (its error: $OUT/stage/gravel/index.h5)" >&2
 }
 
 figures() {

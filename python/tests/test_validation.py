@@ -191,3 +191,29 @@ def test_cut_rows_keep_fewer_and_higher_hops(sand_run):
     kept = [float(r[2].rstrip(" %")) for r in rows]
     lowest = [float(r[5].split(" ± ")[0]) for r in rows]
     assert kept[0] == 100 and kept[1] < 100 and lowest[1] > lowest[0] and lowest[1] >= 0.5
+
+
+def test_stage_points_carry_the_bed_phase(out_dir):
+    """A moment-balance stage point: the moving grains' velocity and the rolling share from /rolling, the
+    deposition share from the outcomes, the grains left at rest from /rest; the table shows them."""
+    points = validation.sweep_points(os.path.join(out_dir, "stage", "sand", "index.h5"))
+    ens = read_ensemble(os.path.join(out_dir, "stage", "sand", "point_0000.h5"))
+    assert ens.rolling is not None and 0.0 <= ens.rolling["share_rolling"] <= 1.0
+    assert ens.rolling["share_rest"] + ens.rolling["share_rolling"] + ens.rolling["share_flight"] == pytest.approx(1.0)
+    p = points[0]
+    assert p.mean["moving_velocity"] == ens.rolling["moving_velocity"]
+    flown = sum(v for k, v in ens.outcomes.items() if k != "reentrainment")
+    assert p.mean["deposition"] == ens.outcomes["deposition"] / flown
+    assert p.mean["stayed_at_rest"] == ens.rest["stayed_at_rest"] / ens.grains
+    table = validation.stage_table({"sand": points})
+    assert table[0][-3:] == ["deposition %", "stayed at rest %", "rolling % of time"]
+    assert table[1][-3] == f"{100 * p.mean['deposition']:.3g}"
+    assert validation.fitted_velocity(points) == "moving_velocity"
+
+
+def test_velocity_fit_leaves_out_stages_below_the_threshold():
+    """u_p = a (u* - b u*c) holds above the threshold: points below tau*c (and NaN ones) do not move the fit."""
+    stages = np.array([0.5, 0.7, 1.05, 1.5, 2.0, 3.0, 5.0])
+    law = 11.5 * (1 - 0.7 * stages ** -0.5)
+    law[:2] = [50.0, math.nan]  # far off the law: would spoil the fit if used
+    assert validation.velocity_fit(stages, law) == pytest.approx((11.5, 0.7))

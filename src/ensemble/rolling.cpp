@@ -8,6 +8,7 @@
 #include "saltation/config/derived.hpp"
 #include "saltation/core/constants.hpp"
 #include "saltation/flight/forces.hpp"
+#include "saltation/flight/turbulent_flow.hpp"
 #include "saltation/numerics/ar1_exit.hpp"
 #include "saltation/physics/drag.hpp"
 #include "saltation/physics/bed_row.hpp"
@@ -71,6 +72,7 @@ PocketBed::PocketBed(const Scene& s, const OpenChannelTurbulence* turbulence)
   free_mass_ = rho_s + cm;
   rolling_mass_ = free_mass_ + 0.4 * rho_s;
   friction_ = s.bed.rolling_friction;
+  fluid_accel_ = turbulence ? 1.0 + cm : 0.0;
   max_rest_ = s.bed.max_rest_time * velocity_scale_ / u_star;  // D/u* to D/U
   free_gravity_si_ = (rho_s - 1.0) * s.fluid.gravity * D / free_mass_;  // times D: v^2 per unit rim height
   exposure_ = calibrated_exposure(s);
@@ -81,25 +83,26 @@ double PocketBed::mean_velocity(double y) const { return log_law_ ? log_law_->ve
 
 PocketBed::Profiles PocketBed::profiles(double y) const {
   Profiles p{mean_velocity(y), mean_velocity(y + 0.5), mean_velocity(y - 0.5)};
-  if (turbulence_) {
-    const double su = turbulence_->sigma_u(y);
-    p.ratio_top = turbulence_->sigma_u(y + 0.5) / su;
-    p.ratio_bottom = turbulence_->sigma_u(y - 0.5) / su;
-  }
+  if (turbulence_) turbulence_->sigma_u_ratios(y, p.ratio_top, p.ratio_bottom);
   return p;
 }
 
-Vec2 PocketBed::force(const Profiles& p, const Vec2& v, const Vec2& u_prime) const {
+Vec2 PocketBed::force(const Profiles& p, const Vec2& v, const Vec2& u_prime, const Vec2& fluid_accel) const {
   const Vec2 ur = Vec2(p.u, 0.0) + u_prime - v;
   const double mag = ur.norm();
   Vec2 fluid = mag > 0.0 ? Vec2(0.75 * drag_coefficient(drag_, reynolds_ * mag) * mag * ur) : Vec2(0.0, 0.0);
   const double top = p.top + u_prime.x() * p.ratio_top - v.x(), bottom = p.bottom + u_prime.x() * p.ratio_bottom - v.x();
   fluid.y() += lift_ * (top * top - bottom * bottom);
+  fluid += fluid_accel_ * fluid_accel;  // (1 + C_m) Du_f/Dt, the flight's pressure gradient and added mass
   return exposure_ * fluid - Vec2(0.0, weight_);
 }
 
-Vec2 PocketBed::force(double y, const Vec2& v, const FluidSample& sample) const {
-  return force(profiles(y), v, turbulence_ ? fluctuation(*turbulence_, sample, std::max(y, 0.0)) : Vec2(0.0, 0.0));
+Vec2 PocketBed::force(double y, const Vec2& v, const FluidSample& sample, const FluidSample& rate) const {
+  if (!turbulence_) return force(profiles(y), v, Vec2(0.0, 0.0), Vec2(0.0, 0.0));
+  // The flight's fluctuation and its rate along the grain's path (turbulent_flow.hpp), one exp for the profiles.
+  const flight::Fluctuation f =
+      flight::fluctuation_from(turbulence_->local(std::max(y, 0.0)), sample.w, sample.c, rate.w, rate.c, v.y());
+  return force(profiles(y), v, Vec2(f.u, f.v), Vec2(f.du, f.dv));
 }
 
 // The median pocket (phi = bed.pivot_angle_mean_deg) at rest under the flow at tau*c, u* scaled by
@@ -139,18 +142,40 @@ struct PocketBed::Motion {
   // The region of the last pocket rested in at its pivot, keyed by its pivot angle and base (all it depends on).
   std::optional<RestRegion> region = std::nullopt;
   double region_pivot = kNaN, region_base = kNaN;
+  // The fluid and the flow at the height of the last rest (the same at every rest in one pocket).
+  std::optional<FixedPoint> rest_point = std::nullopt;
+  Profiles rest_profiles{0.0, 0.0, 0.0};
+  double rest_height = kNaN;
+  // The pivot grain and the next one on the random bed (sphere `spheres_of` of bed `spheres_key`).
+  BedSphere pivot_sphere{0.0, 0.0}, next_sphere{0.0, 0.0};
+  std::int64_t spheres_of = 0;
+  std::uint64_t spheres_key = 0;
+  bool spheres_known = false;
+  // tangent(beta) at beta = trig_of: a step's contact test and the next step's forces take it at one beta.
+  Vec2 trig{1.0, 0.0};
+  double trig_of = kNaN;
+
+  const Vec2& tangent_now() {
+    if (st.beta != trig_of) {
+      trig = tangent(st.beta);
+      trig_of = st.beta;
+    }
+    return trig;
+  }
 
   FluidSample sample(double at) const { return bed.turbulence_ ? fluid.at(at) : FluidSample{}; }
+  FluidSample rate() const { return bed.turbulence_ ? fluid.rate() : FluidSample{}; }
   // The normal reaction and the tangential acceleration on the arc now, for the fluid sample s.
   // `leaves`: the reaction is negative under the force on the exposed grain as well (the flight's force, with no
   // bed.exposure shielding), so that the flight from the lift-off moves away from the pivot grain.
-  void forces(const FluidSample& s, double& reaction, double& accel, bool& leaves) const {
-    const Vec2 f = bed.force(centre_height(st), st.speed * tangent(st.beta), s);
+  void forces(const FluidSample& s, const FluidSample& rate, double& reaction, double& accel, bool& leaves) {
+    const Vec2 t_hat = tangent_now(), n_hat(-t_hat.y(), t_hat.x());  // normal(beta)
+    const Vec2 f = bed.force(st.base + t_hat.x() - 0.5, st.speed * t_hat, s, rate);  // at centre_height(st)
     const Vec2 weight(0.0, bed.weight_), exposed = (f + weight) / bed.exposure_ - weight;
     const double centripetal = bed.free_mass_ * st.speed * st.speed;
-    reaction = -centripetal - f.dot(normal(st.beta));
-    leaves = reaction < 0.0 && -centripetal - exposed.dot(normal(st.beta)) < 0.0;
-    const double ft = f.dot(tangent(st.beta)), resist = bed.friction_ * std::max(reaction, 0.0);
+    reaction = -centripetal - f.dot(n_hat);
+    leaves = reaction < 0.0 && -centripetal - exposed.dot(n_hat) < 0.0;
+    const double ft = f.dot(t_hat), resist = bed.friction_ * std::max(reaction, 0.0);
     if (st.speed != 0.0) accel = (ft - std::copysign(resist, st.speed)) / bed.rolling_mass_;
     else if (ft > resist) accel = (ft - resist) / bed.rolling_mass_;
     else if (ft < -resist && st.beta < st.pivot) accel = (ft + resist) / bed.rolling_mass_;  // the upstream grain
@@ -195,11 +220,28 @@ struct PocketBed::Motion {
   bool exit_rest(const FixedPoint& point, const RestRegion& region);
   bool rest_explicit(const Profiles& p, const FixedPoint& point);
   bool rest_quasi_stationary(const Profiles& p, const FixedPoint& point, const RestRegion& region);
+  bool meets_next();
   bool cross();
   bool step(double dt);
   bool rest();
   bool run();
 };
+
+// Whether the grain touches the next bed grain before the top of its pivot (random bed): it then goes on into
+// the next pocket.
+bool PocketBed::Motion::meets_next() {
+  if (bed.geometry_.periodic()) return false;
+  if (!spheres_known || spheres_of != st.sphere || spheres_key != st.key) {
+    pivot_sphere = random_bed_sphere(bed.geometry_, st.key, st.sphere);
+    next_sphere = random_bed_sphere(bed.geometry_, st.key, st.sphere + 1);
+    spheres_of = st.sphere;
+    spheres_key = st.key;
+    spheres_known = true;
+  }
+  const Vec2& t_hat = tangent_now();  // (cos beta, sin beta)
+  const double dx = pivot_sphere.x - t_hat.y() - next_sphere.x, dy = st.base - 0.5 + t_hat.x() - next_sphere.y;
+  return dx * dx + dy * dy < 1.0;
+}
 
 // Over the top into the next pocket: the descent's energy balance, then the next pivot grain's contact. True when
 // the grain lifts off there.
@@ -229,7 +271,7 @@ bool PocketBed::Motion::cross() {
 bool PocketBed::Motion::step(double dt) {
   double reaction, accel;
   bool leaves;
-  forces(sample(t), reaction, accel, leaves);
+  forces(sample(t), rate(), reaction, accel, leaves);
   if (leaves && st.speed > 0.0 && st.beta > 0.0) {
     lift_off(st.speed * tangent(st.beta));
     return true;
@@ -243,13 +285,13 @@ bool PocketBed::Motion::step(double dt) {
     st.beta = st.pivot;
     if (st.speed < 0.0 || accel <= 0.0) come_to_rest();
   }
-  if (st.beta <= 0.0 || bed.meets_next(st)) return cross();
+  if (st.beta <= 0.0 || meets_next()) return cross();
   if (st.speed == 0.0 && accel == 0.0) come_to_rest();
   return false;
 }
 
 PocketBed::Motion::Hold PocketBed::Motion::hold(const Profiles& p, const Vec2& u_prime) const {
-  const Vec2 f = bed.force(p, Vec2(0.0, 0.0), u_prime);
+  const Vec2 f = bed.force(p, Vec2(0.0, 0.0), u_prime, Vec2(0.0, 0.0));
   return {f.dot(tangent(st.beta)), bed.friction_ * std::max(-f.dot(normal(st.beta)), 0.0)};
 }
 
@@ -365,14 +407,19 @@ bool PocketBed::Motion::rest_quasi_stationary(const Profiles& p, const FixedPoin
 // rest_quasi_stationary; else (and where the design point is not found) every sample is tested.
 bool PocketBed::Motion::rest() {
   const double y = centre_height(st);
-  const Profiles p = bed.profiles(y);
+  if (y != rest_height) {
+    rest_profiles = bed.profiles(y);
+    if (bed.turbulence_) rest_point.emplace(*bed.turbulence_, fluid_height(st));
+    rest_height = y;
+  }
+  const Profiles& p = rest_profiles;
   if (!bed.turbulence_) {
     if (rest_accel(p, Vec2(0.0, 0.0)) != 0.0) return start_moving(), false;
     out.rest_time += bed.max_rest_ * bed.time_scale_;
     return true;
   }
   const double yf = fluid_height(st);
-  const FixedPoint point(*bed.turbulence_, yf);
+  const FixedPoint& point = *rest_point;
   if (rest_accel(p, fluctuation(*bed.turbulence_, fluid.at(t), yf)) != 0.0) return start_moving(), false;
   if (bed.rest_sampling_ == RestSampling::QuasiStationary && st.beta == st.pivot)
     if (const std::optional<RestRegion>& r = pocket_region(p, point)) return rest_quasi_stationary(p, point, *r);
@@ -429,13 +476,6 @@ double PocketBed::pivot_base(std::uint64_t key, std::int64_t sphere) const {
   return geometry_.periodic() ? 0.0 : random_bed_sphere(geometry_, key, sphere).y + 0.5;
 }
 
-bool PocketBed::meets_next(const ArcState& s) const {
-  if (geometry_.periodic()) return false;
-  const BedSphere next = random_bed_sphere(geometry_, s.key, s.sphere + 1);
-  const BedSphere pivot = random_bed_sphere(geometry_, s.key, s.sphere);
-  const double dx = pivot.x - std::sin(s.beta) - next.x, dy = s.base - 0.5 + std::cos(s.beta) - next.y;
-  return dx * dx + dy * dy < 1.0;
-}
 
 Vec2 PocketBed::centre(const ArcState& s) const {
   const double x = geometry_.periodic() ? 0.0 : random_bed_sphere(geometry_, s.key, s.sphere).x;

@@ -108,8 +108,14 @@ void require_recorded_hops(const EnsembleResult& result) {
     if (k != static_cast<int>(Outcome::Rebound) && result.outcomes[k] > result.outcomes[most]) most = k;
   }
   const Outcome o = result.outcomes[most] > 0 ? static_cast<Outcome>(most) : Outcome::Rebound;
+  // A deposited grain stops at once under bed.on_failure = stop; else it stops when it stays at rest.
+  const std::string why = o == Outcome::Deposition && result.rest.stayed_at_rest > 0
+                              ? fmt::format("{} of the {} grains stayed at rest for bed.max_rest_time_D_ustar before "
+                                            "the burn-in ended (below the threshold of motion?)",
+                                            result.rest.stayed_at_rest, result.grains)
+                              : cause(o);
   throw NoHopsRecorded(fmt::format("no hop was recorded in {} hops of {} grains: {} (outcomes: {})", result.hops_flown,
-                                   result.grains, cause(o), counts));
+                                   result.grains, why, counts));
 }
 
 }  // namespace saltation

@@ -28,9 +28,12 @@ double drag_coefficient(DragLaw law, double re, const GrainShape& shape) {
       const CamenenFit f = camenen_fit(shape);
       return std::pow(std::pow(f.A / re, 1.0 / f.m) + std::pow(f.B, 1.0 / f.m), f.m);
     }
-    case DragLaw::Standard:
-      // Clift & Gauvin (1971), within ~6% of the standard curve for Re < 3e5 (Clift, Grace & Weber 1978).
-      return 24.0 / re * (1.0 + 0.15 * std::pow(re, 0.687)) + 0.42 / (1.0 + 42500.0 * std::pow(re, -1.16));
+    case DragLaw::Standard: {
+      // Clift & Gauvin (1971), within ~6% of the standard curve for Re < 3e5 (Clift, Grace & Weber 1978); one
+      // log and two exps for the two powers (a resting grain's force takes this per fluid sample).
+      const double lre = std::log(re);
+      return 24.0 / re * (1.0 + 0.15 * std::exp(0.687 * lre)) + 0.42 / (1.0 + 42500.0 * std::exp(-1.16 * lre));
+    }
     case DragLaw::Stokes: return 24.0 / re;
     case DragLaw::None: return 0.0;
   }

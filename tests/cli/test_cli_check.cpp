@@ -104,7 +104,7 @@ TEST_CASE("saltation check lists every key with the value in use and marks the d
                            "  flow.velocity                        (not used)\n",
                            "  flow.roughness_height                0.0005  (default)\n",
                            "  integrator.max_hop_time_D_ustar      1000.0  (default)\n",
-                           "  histograms.velocity.bins             100  (default)\n"})
+                           "  histograms.velocity.bins             120  (default)\n"})
     CHECK_THAT(r.out, Catch::Contains(line));
   const Result json = check("'" + experiments + "default.toml' --json");
   REQUIRE(json.exit_code == 0);

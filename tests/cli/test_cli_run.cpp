@@ -184,6 +184,17 @@ TEST_CASE("saltation trajectory: JSON hops, CSV with step and dense rows, bad ta
   CHECK(!fs::exists(dir.path / "v.txt"));
 }
 
+TEST_CASE("saltation run: no recorded hop below the threshold of motion names the grains that stayed at rest",
+          "[cli][run][warnings]") {
+  WorkDir dir("run-no-hops-at-rest");
+  const Result r = dir.sh("$CLI run $SCENE --grains 8 --hops 5 --set flow.transport_stage=0.3 -o x.h5");
+  INFO(r.err);
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.err, Catch::Contains("8 of the 8 grains stayed at rest for bed.max_rest_time_D_ustar"));
+  CHECK_THAT(r.err, Catch::Contains("deposition=8"));
+  CHECK(dir.entries() == 0);
+}
+
 namespace {
 // The root attribute `warnings` of an ensemble file, one line each, read with h5py.
 std::string file_warnings(const WorkDir& dir, const std::string& file) {
@@ -224,8 +235,8 @@ TEST_CASE("saltation run: warnings on stderr and in the file, none on the defaul
   INFO(narrow.err);
   REQUIRE(narrow.exit_code == 0);
   CHECK_THAT(narrow.err, Catch::Contains("saltation: warning: sediment.diameter = 0.35 m is above 0.3 m"));
-  CHECK_THAT(narrow.err, Catch::Contains("saltation: warning: histograms.length = [0, 5) D holds"));
-  CHECK_THAT(narrow.err, Catch::Contains("set histograms.length.max >= "));
+  CHECK_THAT(narrow.err, Catch::Contains("saltation: warning: histograms.length = [-2, 5) D holds"));
+  CHECK_THAT(narrow.err, Catch::Contains(" histograms.length.max >= "));  // after "set" or "... and"
   std::string expected;
   for (std::size_t start = 0; start < narrow.err.size();) {
     const std::size_t end = narrow.err.find('\n', start);
@@ -256,7 +267,7 @@ TEST_CASE("saltation run: histograms.Q.max = auto gives the same edges twice, st
   const std::vector<double> edges = a.read_doubles("/hops/length/edges");
   CHECK(edges == b.read_doubles("/hops/length/edges"));
   CHECK(edges.back() != 60.0);  // not the default range
-  CHECK(edges.size() == 121);   // the bins stay
+  CHECK(edges.size() == 125);   // the bins stay
   CHECK_THAT(a.string_attribute("/", "scene_resolved"), Catch::Contains("max = \"auto\""));
   CHECK_THAT(dir.sh("$CLI check $SCENE --set histograms.length.max=auto").out,
              Catch::Matches(R"([\s\S]*histograms\.length\.max +"auto"[\s\S]*)"));

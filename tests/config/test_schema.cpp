@@ -213,16 +213,16 @@ TEST_CASE("validator histogram_max_above_min", "[schema][validator]") {
 
 TEST_CASE("validator histogram_bins_resolvable", "[schema][validator]") {
   // max - min overflows: every value went to one bin or none.
-  check_validator("histogram_bins_resolvable", minimal, {"histograms.length.min=-1e308", "histograms.length.max=1e308"},
+  check_validator("histogram_bins_resolvable", minimal, {"histograms.length.min=-1e308", "histograms.length.max=1e308", "histograms.length.bins=120"},
                   "(histograms.length.max - histograms.length.min) x histograms.length.bins must be at most "
                   "1.7976931348623157e+308 (every bin edge finite), got min = -1e+308, max = 1e+308, bins = 120");
   // max - min finite, but min + (max - min) k / bins overflows at k = 2: edges [0, 1.8e307, inf, ...].
   check_validator("histogram_bins_resolvable", minimal,
-                  {"histograms.velocity.max=1.7976931348623157e308", "histograms.velocity.bins=10"},
+                  {"histograms.velocity.min=0", "histograms.velocity.max=1.7976931348623157e308", "histograms.velocity.bins=10"},
                   "(histograms.velocity.max - histograms.velocity.min) x histograms.velocity.bins must be at most "
                   "1.7976931348623157e+308 (every bin edge finite), got min = 0, max = 1.7976931348623157e+308, bins = 10");
   // 120 bins of 1e-8 D at 1e6 D: edges a few ulp apart.
-  check_validator("histogram_bins_resolvable", minimal, {"histograms.length.min=1e6", "histograms.length.max=1000000.000001"},
+  check_validator("histogram_bins_resolvable", minimal, {"histograms.length.min=1e6", "histograms.length.max=1000000.000001", "histograms.length.bins=120"},
                   "histograms.length.max - histograms.length.min must be > 0.00012 (120 bins, each wider than 1e-12 x 1e+06), "
                   "got 1e-06");
   CHECK_THAT(error_of(minimal, {"histograms.height.bins=1000000", "histograms.height.min=1", "histograms.height.max=1.0000001"}),
@@ -312,7 +312,7 @@ TEST_CASE("Python's tomllib reads the resolved scene with the values used", "[sc
       "d['ensemble']['takeoff_velocity_ustar'], d['histograms']['length']['bins'], len(d))";
   const std::string cmd = "/usr/bin/python3 -c \"" + script + "\" '" + toml.string() + "' > '" + out.string() + "'";
   REQUIRE(std::system(cmd.c_str()) == 0);
-  CHECK(testing::slurp(out) == "0.015 2.0 inf [2.0, 1.5] 120 9\n");
+  CHECK(testing::slurp(out) == "0.015 2.0 inf [2.0, 1.5] 128 9\n");
 }
 
 TEST_CASE("output files store the resolved scene as the root attribute scene_resolved", "[schema][hdf5_io]") {

@@ -7,6 +7,7 @@
 #include "saltation/config/scene.hpp"
 #include "saltation/core/constants.hpp"
 #include "saltation/ensemble/ensemble.hpp"
+#include "saltation/ensemble/entrainment.hpp"
 #include "saltation/ensemble/rolling.hpp"
 #include "saltation/flight/model.hpp"
 #include "saltation/physics/bed_row.hpp"
@@ -171,7 +172,9 @@ TEST_CASE("moment balance reproduces the threshold: 95 % stay at tau*/tau*c = 0.
 }
 
 TEST_CASE("moment balance in the ensemble: rolling steps and time shares, every flight takes off", "[rolling]") {
-  Scene scene = scene_of("default.toml", {"ensemble.grains=50", "ensemble.hops=8", "bed.max_rest_time_D_ustar=1000"});
+  // At the threshold of motion, where grains roll (at the default stage most motions lift off).
+  Scene scene = scene_of("default.toml", {"ensemble.grains=50", "ensemble.hops=8", "bed.max_rest_time_D_ustar=1000",
+                                          "flow.transport_stage=1"});
   const EnsembleResult r = run_ensemble(scene);
   CHECK(r.outcomes[static_cast<int>(Outcome::NoTakeoff)] == 0);
   CHECK(r.rolling.length.n > 0);
@@ -219,6 +222,28 @@ TEST_CASE("moment-balance on the random bed: flights start off the bed", "[rolli
   INFO("no_takeoff " << count(Outcome::NoTakeoff) << " of " << r.hops_flown);
   CHECK(count(Outcome::NoTakeoff) * 100 <= r.hops_flown);  // at most 1 % never leave the bed
   CHECK(count(Outcome::Deposition) > 0);
+}
+
+// The arc's force is the flight's (drag, lift and the fluid's acceleration): a grain that the arc lets lift off flies,
+// not strikes its own pivot again at once (with the fluid's acceleration left out of the arc, 3.6 % of the default
+// scene's lift-off flights lasted under 1e-4 D/u*).
+TEST_CASE("moment-balance: a lift-off from the arc starts a flight, not a touch of the pivot", "[rolling]") {
+  const Scene s = scene_of("default.toml", {});
+  const SaltationModel model(s);
+  const Entrainment law(s, model.turbulence());
+  const double instant = 1e-4 * s.sediment.diameter / s.flow.shear_velocity;  // s
+  int lift_offs = 0, instants = 0;
+  for (std::uint64_t g = 0; g < 150; ++g) {
+    Engine engine = make_stream(5, g);
+    follow_grain(model, law, initial_takeoff_velocity(s), 12, engine, [&](const Hop& h) {
+      if (h.start != StartKind::Entrainment || h.index == 0) return;
+      ++lift_offs;
+      instants += h.flight.duration < instant;
+    });
+  }
+  INFO(instants << " of " << lift_offs << " lift-off flights last under 1e-4 D/u*");
+  CHECK(lift_offs > 300);
+  CHECK(instants * 500 <= lift_offs);  // at most 0.2 %
 }
 
 // bed.rest_sampling = quasi-stationary (the default) against the explicit walk, sand at three stages on both beds

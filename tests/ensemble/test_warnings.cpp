@@ -109,7 +109,7 @@ TEST_CASE("a run's histogram warnings: none on the default scene, one for a rang
   const Scene narrow = small({"histograms.length.max=5"});
   const std::vector<std::string> w = run_warnings(run_ensemble(narrow, two), narrow);
   REQUIRE(w.size() == 1);
-  CHECK_THAT(w[0], Catch::StartsWith("histograms.length = [0, 5) D holds"));
+  CHECK_THAT(w[0], Catch::StartsWith("histograms.length = [-2, 5) D holds"));
 }
 
 TEST_CASE("a run whose grains all leave the water records no hop and says why, with the outcomes", "[warnings]") {

@@ -72,16 +72,14 @@ class PocketBed {
   // at (0, -1/2): over the pivot, and out of the upstream grain's contact circle (a pocket deeper than the row's
   // own stands for the bed's grains beside the row, which the 2-D row does not hold).
   Vec2 centre(const ArcState& s) const;
-  // Whether the grain on the arc `s` touches the next bed grain before the top of its pivot (random bed): it then
-  // goes on into the next pocket.
-  bool meets_next(const ArcState& s) const;
   // The bed phase from `state`; times from 0 within `fluid`'s current interval (the landing), left re-based on
   // the lift-off.
   BedPhase run(ArcState state, FluidPath& fluid, Engine& engine) const;
 
-  // The fluid force per unit rho V (drag and lift times the exposure, minus the submerged weight) on a grain with
-  // centre at height y (D above the crest) and velocity v, in the fluid sample `sample` (turbulent flows).
-  Vec2 force(double y, const Vec2& v, const FluidSample& sample) const;
+  // The fluid force per unit rho V (drag, lift and (1 + C_m) Du_f/Dt times the exposure, minus the submerged
+  // weight) on a grain with centre at height y (D above the crest) and velocity v, in the fluid state `sample` of a
+  // path changing at `rate` (turbulent flows): the flight's force on the exposed grain.
+  Vec2 force(double y, const Vec2& v, const FluidSample& sample, const FluidSample& rate) const;
   // Whether a vertical velocity v_y (m/s) lifts the centre over a rim `rim` D high against the weight.
   bool clears(double v_y, double rim) const { return v_y > 0.0 && v_y * v_y >= 2.0 * free_gravity_si_ * rim; }
   // Kinetic plus potential energy per unit rho V on the arc (units above), which the motion never gains in still
@@ -98,7 +96,7 @@ class PocketBed {
     double u, top, bottom, ratio_top = 0.0, ratio_bottom = 0.0;
   };
   Profiles profiles(double y) const;
-  Vec2 force(const Profiles& p, const Vec2& v, const Vec2& u_prime) const;
+  Vec2 force(const Profiles& p, const Vec2& v, const Vec2& u_prime, const Vec2& fluid_accel) const;
   double mean_velocity(double y) const;
   double calibrated_exposure(const Scene& scene) const;
 
@@ -109,7 +107,7 @@ class PocketBed {
   std::optional<LogLawFlow> log_law_;
   double uniform_velocity_ = 0.0;  // the uniform profile's (no log law)
   DragLaw drag_;
-  double reynolds_, lift_, weight_, free_mass_, rolling_mass_, friction_, exposure_ = 1.0;
+  double reynolds_, lift_, weight_, free_mass_, rolling_mass_, friction_, fluid_accel_ = 0.0, exposure_ = 1.0;
   BedLaw bed_law_;
   PocketLaw pocket_;
   BedGeometry geometry_;

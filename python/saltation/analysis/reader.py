@@ -106,6 +106,7 @@ class Ensemble:
     velocity_flux: Optional[Dict[str, object]] = None                # 2.1: {"value", "stderr", "units"}
     quantities_rebound: Dict[str, Quantity] = field(default_factory=dict)  # 2.2: /hops_rebound
     rest: Optional[Dict[str, object]] = None                         # 2.2: the attributes of /rest
+    rolling: Optional[Dict[str, float]] = None                       # 3.0, moment-balance: /rolling
     derived: Dict[str, object] = field(default_factory=dict)         # 2.0: the attributes of /derived
     resolved: Dict[str, object] = field(default_factory=dict)        # scene_resolved parsed as TOML ({} if absent)
     warnings: List[str] = field(default_factory=list)                # the run's warnings (root `warnings`)
@@ -378,6 +379,8 @@ def _read_ensemble(path: str) -> Ensemble:
             ens.quantities_rebound = _rebound_quantities(c, ens)
         if "rest" in c.f:
             ens.rest = _rest(c)
+        if "rolling" in c.f:
+            ens.rolling = _rolling(c)
         ens.outcomes = _outcomes(c)
         _check_outcomes(c, ens)
         ens.warnings = _warnings(c)
@@ -442,6 +445,18 @@ def _rest(c: _Checker) -> Dict[str, object]:
     rest = {name: c.real(g, name) for name in ("mean_D_ustar", "std_D_ustar", "stderr_D_ustar", "mean_s", "D_ustar_s")}
     rest.update(n=c.count(g, "n"), stayed_at_rest=c.count(g, "stayed_at_rest"))
     return rest
+
+
+def _rolling(c: _Checker) -> Dict[str, float]:
+    """/rolling: the time shares, the moving grains' velocity (u*) and the steps' means (D, s, u*) and count."""
+    g = c.node("/rolling", h5py.Group)
+    out = {name: c.real(g, name) for name in ("share_rest", "share_rolling", "share_flight", "moving_velocity",
+                                              "moving_velocity_stderr")}
+    for step in ("length", "duration", "velocity"):
+        s = c.node(f"/rolling/{step}", h5py.Group)
+        out[f"step_{step}"], out[f"step_{step}_stderr"] = c.real(s, "mean"), c.real(s, "stderr")
+    out["steps"] = c.count(c.node("/rolling/length", h5py.Group), "n")
+    return out
 
 
 def _joint(c: _Checker, name: str, g: h5py.Group) -> Joint:

@@ -32,6 +32,7 @@ _LABELS = {
     "collision_angle": (r"$\alpha$", "deg"),
     "velocity": (r"$\bar{u}_p/u_*$", ""),
     "velocity_flux": (r"$L/(T\,u_*)$", ""),
+    "moving_velocity": (r"$u_m/u_*$ (moving grains)", ""),
     "duration": (r"$T\,u_*/D$", ""),
     "duration_s": (r"$T$", "s"),
     "rest": (r"$t_{rest}\,u_*/D$", ""),

@@ -319,10 +319,27 @@ def sweep_points(index_path: str) -> List[SweepPoint]:
         mean["velocity_flux"], err["velocity_flux"] = ens.velocity_flux["value"], ens.velocity_flux["stderr"]
         j = ens.joint["incidence_takeoff"]
         mean["r"], err["r"] = j.r, (1 - j.r ** 2) / math.sqrt(max(j.n - 3, 1))
+        _bed_phase(ens, float(index.mean["height_mean_bed"][k]), float(index.stderr["height_mean_bed"][k]), mean, err)
         value = index.keys[key][k]
         out.append(SweepPoint(float(value) if index.keys[key].dtype != object else str(value), mean, err, key,
                               _scene_of(ens)))
     return out
+
+
+def _bed_phase(ens, height_mean_bed: float, height_stderr: float, mean: Dict[str, float], err: Dict[str, float]):
+    """The bed's statistics of a point: the height above the mean bed, the shares of flown hops ending in a
+    deposit and of grains still at rest at the end, and (moment-balance) the moving grains' velocity and the share
+    of the time rolling; NaN where the file has none."""
+    nan = math.nan
+    mean["height_mean_bed"], err["height_mean_bed"] = height_mean_bed, height_stderr
+    flown = sum(v for k, v in ens.outcomes.items() if k != "reentrainment")
+    mean["deposition"], err["deposition"] = ens.outcomes.get("deposition", 0) / max(flown, 1), nan
+    stayed = ens.rest["stayed_at_rest"] if ens.rest else 0
+    mean["stayed_at_rest"], err["stayed_at_rest"] = stayed / ens.grains, nan
+    rolling = ens.rolling or {}
+    mean["moving_velocity"] = rolling.get("moving_velocity", nan)
+    err["moving_velocity"] = rolling.get("moving_velocity_stderr", nan)
+    mean["share_rolling"], err["share_rolling"] = rolling.get("share_rolling", nan), nan
 
 
 def sensitivity_table(results: Dict[str, Dict[str, List[SweepPoint]]]) -> List[List[str]]:
@@ -378,10 +395,22 @@ def plot_sensitivity(param: str, by_material: Dict[str, List[SweepPoint]], cases
 RECALLED_VELOCITY_LAWS = {"Fernandez Luque & van Beek 1976": (11.5, 0.7), "Lajeunesse et al. 2010": (4.4, 1.0)}
 
 
+FIT_FROM_STAGE = 1.0  # the law's form holds above the threshold of motion only
+
+
 def velocity_fit(stages, velocity):
-    """(a, b) of u_p = a (u* - b u*c), i.e. u_p/u* = a - a b stage^-1/2, by least squares."""
-    slope, intercept = np.polyfit(1.0 / np.sqrt(np.asarray(stages, float)), np.asarray(velocity, float), 1)
+    """(a, b) of u_p = a (u* - b u*c), i.e. u_p/u* = a - a b stage^-1/2, by least squares over the finite
+    velocities at stages >= FIT_FROM_STAGE."""
+    stages, velocity = np.asarray(stages, float), np.asarray(velocity, float)
+    keep = (stages >= FIT_FROM_STAGE) & np.isfinite(velocity)
+    slope, intercept = np.polyfit(1.0 / np.sqrt(stages[keep]), velocity[keep], 1)
     return float(intercept), float(-slope / intercept)
+
+
+def fitted_velocity(points: List[SweepPoint]) -> str:
+    """The velocity the flume laws describe: the moving grains' (hops and rolling) where the file has it, else
+    the hops' mean."""
+    return "moving_velocity" if all(np.isfinite(p.mean.get("moving_velocity", math.nan)) for p in points) else "velocity"
 
 
 def _velocity_lines(ax, fits, top: float):
@@ -399,14 +428,16 @@ def plot_stage(by_material: Dict[str, List[SweepPoint]], cases, path: str, pdf: 
     """Length, centre height, velocity and velocity_flux against tau*/tau*c, sand and gravel."""
     style.apply()
     fig, axes = plt_subplots(2, 2, (8.4, 6.4))
-    panels = ("length", "height_centre", "velocity", "velocity_flux")
+    fitted = {m: fitted_velocity(pts) for m, pts in by_material.items()}
+    panels = ("length", "height_centre", fitted[next(iter(fitted))], "velocity_flux")
     for (material, points), colour, marker in zip(by_material.items(), style.SERIES, "os"):
         x = np.array([p.value for p in points])
         for ax, s in zip(axes.flat, panels):
+            s = fitted[material] if s in ("velocity", "moving_velocity") else s
             ax.errorbar(x, [p.mean[s] for p in points], yerr=[p.stderr[s] for p in points], color=colour,
                         marker=marker, capsize=3, lw=1.0, label=material)
             _obs_band(ax, cases[MATERIALS[material]], s, colour)
-    fits = {m: velocity_fit([p.value for p in pts], [p.mean["velocity"] for p in pts]) for m, pts in by_material.items()}
+    fits = {m: velocity_fit([p.value for p in pts], [p.mean[fitted[m]] for p in pts]) for m, pts in by_material.items()}
     _velocity_lines(axes[1, 0], fits, max(p.value for pts in by_material.values() for p in pts))
     for ax, s in zip(axes.flat, panels):
         ax.set_xlabel(style.label("stage"))
@@ -417,12 +448,36 @@ def plot_stage(by_material: Dict[str, List[SweepPoint]], cases, path: str, pdf: 
     return style.save(fig, path, pdf)
 
 
+def _cell(mean: float, stderr: float, percent: bool = False) -> str:
+    if not np.isfinite(mean):
+        return "—"
+    if percent:
+        return f"{100 * mean:.3g}"
+    return f"{mean:.3g} ± {stderr:.2g}" if np.isfinite(stderr) else f"{mean:.3g}"
+
+
 def stage_table(by_material: Dict[str, List[SweepPoint]]) -> List[List[str]]:
-    stats = ("length", "height_centre", "velocity", "velocity_flux", "takeoff_angle", "incidence_angle", "r")
-    out = [["material", "tau*/tau*c"] + [s.replace("_angle", "") for s in stats]]
+    stats = ("length", "height_centre", "height_mean_bed", "velocity", "moving_velocity", "velocity_flux",
+             "takeoff_angle", "incidence_angle", "r")
+    shares = ("deposition", "stayed_at_rest", "share_rolling")
+    out = [["material", "tau*/tau*c"] + [s.replace("_angle", "") for s in stats]
+           + ["deposition %", "stayed at rest %", "rolling % of time"]]
     for material, points in by_material.items():
         for p in points:
-            out.append([material, f"{p.value:g}"] + [f"{p.mean[s]:.3g} ± {p.stderr[s]:.2g}" for s in stats])
+            out.append([material, f"{p.value:g}"] + [_cell(p.mean[s], p.stderr[s]) for s in stats]
+                       + [_cell(p.mean[s], math.nan, percent=True) for s in shares])
+    return out
+
+
+def velocity_fit_table(by_material: Dict[str, List[SweepPoint]]) -> List[List[str]]:
+    """The fit of u_p = a (u* - b u*c) per material, next to the flume laws of that form."""
+    out = [["velocity", f"over tau*/tau*c >= {FIT_FROM_STAGE:g}", "a", "b"]]
+    for material, points in by_material.items():
+        v = fitted_velocity(points)
+        a, b = velocity_fit([p.value for p in points], [p.mean[v] for p in points])
+        out.append([f"{material}, model ({v.replace('_', ' ')})", "least squares", f"{a:.3g}", f"{b:.2g}"])
+    for name, (a, b) in RECALLED_VELOCITY_LAWS.items():
+        out.append([name, "flume law", f"{a:g}", f"{b:g}"])
     return out
 
 
@@ -478,6 +533,7 @@ def build(out: str, figures: str, timing: str = None, pdf: bool = False) -> List
     if stage:
         written += plot_stage(stage, cases, os.path.join(figures, "stage.png"), pdf)
         written += write_table(stage_table(stage), os.path.join(figures, "stage"))
+        written += write_table(velocity_fit_table(stage), os.path.join(figures, "velocity_fit"))
     if timing and os.path.exists(timing):
         written += write_table(timing_table(timing), os.path.join(figures, "timing"))
     return written
