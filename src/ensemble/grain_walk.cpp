@@ -85,6 +85,20 @@ double reduced_gravity(const Scene& scene) {
   const double s = scene.sediment.density / scene.fluid.density;
   return (s - 1.0) * scene.fluid.gravity / (s + scene.forces.added_mass_coefficient);
 }
+
+// Whether a rebound from the centre `at` (unit D) at velocity v (in D per unit time, under g' in D per unit time
+// squared) passes over the next bed sphere: its ballistic path reaches the sphere's centre line above the top of
+// its contact circle without entering the circle on the way (8 points along the way). A rebound that runs into
+// the next grain's face stays in the pocket between the two.
+bool passes_over(const BedSphere& at, const Vec2& v, double g, const BedSphere& next) {
+  if (!(v.x() > 0.0) || next.x <= at.x) return true;  // not moving towards it
+  const double reach = (next.x - at.x) / v.x();
+  for (int i = 1; i <= 8; ++i) {
+    const double t = reach * i / 8.0, dx = at.x + v.x() * t - next.x, dy = at.y + (v.y() - 0.5 * g * t) * t - next.y;
+    if (dx * dx + dy * dy < 1.0 || (i == 8 && dy < 1.0)) return false;
+  }
+  return true;
+}
 }  // namespace
 
 BedPlace detail::initial_place(const BedLaw& bed, Engine& engine) {
@@ -119,11 +133,10 @@ Rebound GrainWalk::splash_landed(const Flight& flight) {
   Rebound r = splash_on_sphere(flight.impact_velocity, *flight.contact_alpha, struck, neighbours.data(), 2 * kSide,
                                bed, engine_);
   BedSphere at{struck.x + std::cos(r.alpha), struck.y + std::sin(r.alpha)};
-  // A rebound too slow to lift the centre over the next sphere's contact circle (v_y^2 < 2 g' h, g' the submerged
-  // weight per unit inertia) stays in the pocket: a deposit.
-  const double rise = (sphere(k + 1).y + 1.0 - at.y) * scene_.sediment.diameter;
-  if (r.continues && rise > 0.0 && r.velocity.y() * r.velocity.y() < 2.0 * reduced_gravity(scene_) * rise)
-    r.continues = false;
+  // A rebound that cannot carry the centre over the next sphere's contact circle against the submerged weight
+  // (ballistically, g' the submerged weight per unit inertia) stays in the pocket: a deposit.
+  const double D = scene_.sediment.diameter;
+  if (r.continues && !passes_over(at, r.velocity / D, reduced_gravity(scene_) / D, sphere(k + 1))) r.continues = false;
   // A deposit rests in the pocket downstream. Restarted at a given velocity (bed.entrainment fixed or turbulent) it
   // takes off from a crest, as the first takeoff does: from the pocket such a velocity could point into a taller
   // neighbour.

@@ -246,6 +246,26 @@ TEST_CASE("moment-balance: a lift-off from the arc starts a flight, not a touch 
   CHECK(instants * 500 <= lift_offs);  // at most 0.2 %
 }
 
+// A rebound whose ballistic path runs into the next bed grain's face deposits in the pocket between the two: without
+// that rule 1.4 % of the sand scene's hops were rebounds shorter than 0.75 D (bounces off the next grain's face).
+TEST_CASE("random bed: a rebound into the next grain's face stays in the pocket", "[rolling]") {
+  const Scene s = scene_of("validation/nino_garcia_1998_sand.toml", {});
+  const SaltationModel model(s);
+  const Entrainment law(s, model.turbulence());
+  int rebounds = 0, bounces = 0;
+  for (std::uint64_t g = 0; g < 150; ++g) {
+    Engine engine = make_stream(6, g);
+    follow_grain(model, law, initial_takeoff_velocity(s), 12, engine, [&](const Hop& h) {
+      if (h.start != StartKind::Rebound) return;
+      ++rebounds;
+      bounces += h.flight.length > 0.0 && h.flight.length < 0.75 * s.sediment.diameter;
+    });
+  }
+  INFO(bounces << " of " << rebounds << " rebound flights are shorter than 0.75 D");
+  CHECK(rebounds > 300);
+  CHECK(bounces * 100 <= rebounds);  // at most 1 % of the rebounds (2.5 % of them without the rule)
+}
+
 // bed.rest_sampling = quasi-stationary (the default) against the explicit walk, sand at three stages on both beds
 // (a rest of at most 300 D/u* keeps the explicit walk cheap): the share leaving, the mean rest and the mean lift-off
 // speed (the fluid state at the move) agree within 4 standard errors of their difference.
