@@ -76,9 +76,12 @@ def test_sweep_is_a_grid_over_the_varied_keys():
 
 
 INTERRUPTED = r"""
-import sys, threading, time
+import signal, sys, threading, time
 import saltation
 import saltation.api
+# Ctrl-C as at a terminal, whatever the runner left: a background job of a non-interactive shell starts with
+# SIGINT ignored, and Python then installs no handler for it.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 ticks = [0]
 def tick():
     while True:
