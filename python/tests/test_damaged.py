@@ -5,6 +5,7 @@ reads so) prints one line and exits 2. In the reading process these cases kill i
 import dataclasses
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -47,18 +48,40 @@ def _cli(*args):
 
 def test_an_index_on_which_libhdf5_crashes_is_one_error(index, tmp_path):  # noqa: F811
     """The units "deg" of the index's mean_takeoff_angle with a huge length: libhdf5 1.10 segfaults, aborts in
-    free() or loops inside the attribute read, depending on the heap's state."""
+    free(), loops inside the attribute read or returns ~48 KB of the heap as the units, depending on the heap's
+    state: each is one SaltationFileError."""
     raw = open(index, "rb").read()
     bad = _damaged(index, tmp_path / "index.h5", [(_heap_string_length(raw, b"deg"), 0xBB)])
     start = time.monotonic()
-    with pytest.raises(SaltationFileError, match=re.escape(bad) + r": corrupted or unreadable \(libhdf5 crashed"):
+    with pytest.raises(SaltationFileError, match=re.escape(bad) + r": corrupted or unreadable \("):
         read_index(bad, isolate=True, timeout=5)
     assert time.monotonic() - start < 6
     code, out, err = _cli("sweep", bad, "--csv", str(tmp_path / "t.csv"))
     assert (code, out) == (2, "")
     assert re.fullmatch(f"saltation.analysis: {re.escape(bad)}: corrupted or unreadable .*\n", err)
-    with pytest.raises(SaltationFileError, match="libhdf5 crashed"):
+    with pytest.raises(SaltationFileError, match="corrupted or unreadable"):
         saltation.open(bad, isolate=True)
+
+
+def test_a_crash_inside_an_isolated_read_is_one_error(tmp_path):
+    """A reader that dies of SIGSEGV in its child (as libhdf5 does on some damaged files) is one
+    SaltationFileError naming the file and the signal."""
+    path = str(tmp_path / "any.h5")
+    open(path, "wb").close()
+    with pytest.raises(SaltationFileError, match=re.escape(path) + r": corrupted or unreadable \(libhdf5 crashed "
+                                                                     r"reading it: SIGSEGV\)"):
+        isolation.read_isolated(lambda p: os.kill(os.getpid(), signal.SIGSEGV), path, True, timeout=5)
+
+
+def test_a_units_attribute_of_kilobytes_is_a_damaged_index(index, tmp_path):  # noqa: F811
+    """The read that libhdf5 survives: the units come back as kilobytes of heap, which no unit is."""
+    bad = str(tmp_path / "index.h5")
+    with open(index, "rb") as src, open(bad, "wb") as dst:
+        dst.write(src.read())
+    with h5py.File(bad, "r+") as f:
+        f["mean_takeoff_angle"].attrs["units"] = "x" * 49152
+    with pytest.raises(SaltationFileError, match=r"the units of /mean_takeoff_angle are 49152 characters, not a unit"):
+        read_index(bad)
 
 
 def test_a_read_that_never_returns_is_stopped_at_the_timeout(tmp_path, monkeypatch, capsys):

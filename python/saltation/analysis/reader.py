@@ -128,6 +128,9 @@ class Trajectory:
     resolved: Dict[str, object] = field(default_factory=dict)
 
 
+MAX_UNITS_LENGTH = 64  # the longest units attribute a reader takes ("0.0005 m", "<u*> m/s", ...)
+
+
 class _Checker:
     """Typed access to one open file; a missing or mistyped item raises a SaltationFileError naming it."""
 
@@ -169,6 +172,14 @@ class _Checker:
         except UnicodeEncodeError as e:
             raise UnicodeDecodeError("utf-8", value.encode(errors="surrogateescape"), e.start, e.end,
                                      f"invalid UTF-8 in attribute '{name}' of {obj.name}") from None
+        return value
+
+    def units(self, obj) -> str:
+        """The `units` attribute of obj: a unit, a few characters (a damaged heap string reads as kilobytes of
+        whatever follows it, where libhdf5 does not crash on it)."""
+        value = self.text(obj, "units")
+        if len(value) > MAX_UNITS_LENGTH or not value.isprintable():
+            self.fail(f"corrupted or unreadable (the units of {obj.name} are {len(value)} characters, not a unit)")
         return value
 
     def number(self, obj, name: str, kinds: str):

@@ -74,7 +74,7 @@ def _read_v1(c, path: str, version: tuple) -> SweepIndex:
     return SweepIndex(path=path, version=version, keys={k: _key_values(c, k, n) for k in keys}, file=files,
                       status=status, error=_strings(c, "points/error", n), mean=mean,
                       stderr={q: c.array(c.node(f"stderr/{q}", h5py.Dataset), "f", n) for q in quantities},
-                      units={q: c.text(c.node(f"mean/{q}", h5py.Dataset), "units") for q in quantities},
+                      units={q: c.units(c.node(f"mean/{q}", h5py.Dataset)) for q in quantities},
                       warnings=[""] * n)
 
 
@@ -104,7 +104,7 @@ def _read_v2(c, path: str, version: tuple) -> SweepIndex:
                       error=strings["error"], warnings=strings["warnings"],
                       mean={q: _grid(c, f"mean_{q}", shape, "f") for q in quantities},
                       stderr={q: _grid(c, f"stderr_{q}", shape, "f") for q in quantities},
-                      units={q: c.text(c.node(f"mean_{q}", h5py.Dataset), "units") for q in quantities})
+                      units={q: c.units(c.node(f"mean_{q}", h5py.Dataset)) for q in quantities})
 
 
 def read_index(path: str, isolate: bool = False, timeout: float = None) -> SweepIndex:
