@@ -1,6 +1,7 @@
 // Ensemble benchmark (not a test): hops per second per thread, RHS evaluations per hop and the
 // parallel efficiency of run_ensemble on the default scene and its variants, at 1 and 2 threads.
-//   bench_ensemble [SCENE] [--seconds T] [--lanes-only]   (default experiments/default.toml, ~T = 1 s per run)
+//   bench_ensemble [SCENE] [--seconds T] [--lanes-only | --beds-only]   (default experiments/default.toml, ~T = 1 s
+//   per run; --beds-only: the paper's bed and the random beds at the widest lanes, and their ratios)
 // First the engine at widths 1 (scalar), 4 (AVX2) and the widest (integrator.lanes = 1, 4, 0; docs/performance.md
 // "Lane widths"): hops per CPU-second, CPU ns per right-hand-side
 // evaluation per grain (the whole run's CPU time over its evaluations), evaluations per hop, the speed over width 1
@@ -27,6 +28,7 @@ struct Measurement {
   double hops_per_second;      // per wall second
   double hops_per_cpu_second;  // per second of CPU time summed over threads: blind to other load
   double rhs_per_hop;
+  double flight_time_s;  // the mean recorded hop's duration: hops/cpu-s x this = flight simulated per CPU-second
   bool skipped_dilute;
   std::string engine;
 };
@@ -37,7 +39,7 @@ struct Pair {
 // The best of 3 runs at 1 thread and of 3 at 2 threads, alternating: this machine's speed drifts by 10 % within a
 // minute, and three 1-thread runs followed by three 2-thread runs read that drift as (in)efficiency.
 Pair measure(const Scene& scene) {
-  Pair best{{0.0, 0.0, 0.0, false, ""}, {0.0, 0.0, 0.0, false, ""}};
+  Pair best{{0.0, 0.0, 0.0, 0.0, false, ""}, {0.0, 0.0, 0.0, 0.0, false, ""}};
   for (int rep = 0; rep < 3; ++rep)
     for (const int threads : {1, 2}) {
       RunOptions options;
@@ -49,7 +51,7 @@ Pair measure(const Scene& scene) {
       Measurement& m = threads == 1 ? best.one : best.two;
       if (hops / r.wall_time_s > m.hops_per_second)
         m = {hops / r.wall_time_s, hops / cpu, static_cast<double>(r.rhs_evaluations) / hops,
-             r.grain_collisions_skipped_dilute, r.engine};
+             r.stats(Quantity::Duration).moments.mean, r.grain_collisions_skipped_dilute, r.engine};
     }
   return best;
 }
@@ -63,7 +65,17 @@ void size_to(Scene& scene, double seconds) {
   scene.ensemble.grains = std::max<std::uint64_t>(64, static_cast<std::uint64_t>(seconds / per_grain));
 }
 
-void scalar_versus_lanes(const std::string& scene_path, double seconds) {
+// The default bed's speed over the paper's bed's, at the widest lanes: per hop, per unit of flight simulated (hops
+// differ in length from bed to bed) and per right-hand-side evaluation.
+void bed_ratios(const char* name, const Measurement& bed, const Measurement& paper) {
+  std::printf("over the paper's bed, widest lanes, 1 thread, %s: %.3f per hop, %.3f per flight second, %.3f per "
+              "evaluation\n", name, bed.hops_per_cpu_second / paper.hops_per_cpu_second,
+              bed.hops_per_cpu_second * bed.flight_time_s / (paper.hops_per_cpu_second * paper.flight_time_s),
+              bed.hops_per_cpu_second * bed.rhs_per_hop / (paper.hops_per_cpu_second * paper.rhs_per_hop));
+}
+
+// beds_only: the paper's bed and the two random beds, at the widest lanes alone.
+void scalar_versus_lanes(const std::string& scene_path, double seconds, bool beds_only) {
   struct Case {
     const char* name;
     std::vector<std::string> overrides;
@@ -87,10 +99,12 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
   std::printf("lane widths; hops/s and ns/eval per CPU-second of one thread\n");
   std::printf("%-38s %-34s %12s %9s %8s %8s %7s %8s\n", "case", "engine", "hops/cpu-s", "ns/eval", "rhs/hop",
               "x width1", "effic.", "cpu-eff.");
-  double regular_widest = 0.0, random_widest = 0.0, default_widest = 0.0;  // widest lanes
+  Measurement regular_widest{}, random_widest{}, default_widest{};
   for (const Case& c : cases) {
+    if (beds_only && !(c.overrides.empty() || c.overrides == random_bed || c.overrides == default_bed)) continue;
     double scalar = 0.0;  // the case's width 1: the ratio to it is blind to the machine's drift
     for (const int lanes : {1, 4, 0}) {
+      if (beds_only && lanes != 0) continue;
       std::vector<std::string> keys = {"bed.geometry=regular", "bed.entrainment=turbulent"};
       if (std::find(c.overrides.begin(), c.overrides.end(), "flow.turbulence=none") != c.overrides.end())
         keys[1] = "bed.entrainment=fixed";
@@ -101,19 +115,20 @@ void scalar_versus_lanes(const std::string& scene_path, double seconds) {
       size_to(scene, seconds);
       const auto [one, two] = measure(scene);
       if (lanes == 1) scalar = one.hops_per_cpu_second;
-      if (lanes == 0 && c.overrides.empty()) regular_widest = one.hops_per_cpu_second;
-      if (lanes == 0 && c.overrides == random_bed) random_widest = one.hops_per_cpu_second;
-      if (lanes == 0 && c.overrides == default_bed) default_widest = one.hops_per_cpu_second;
+      if (lanes == 0 && c.overrides.empty()) regular_widest = one;
+      if (lanes == 0 && c.overrides == random_bed) random_widest = one;
+      if (lanes == 0 && c.overrides == default_bed) default_widest = one;
       std::printf("%-38s %-34s %12.0f %9.1f %8.1f %8.2f %7.3f %8.3f\n", c.name, one.engine.c_str(),
                   one.hops_per_cpu_second, 1e9 / (one.hops_per_cpu_second * one.rhs_per_hop), one.rhs_per_hop,
-                  one.hops_per_cpu_second / scalar, two.hops_per_second / (2.0 * one.hops_per_second),
+                  scalar > 0.0 ? one.hops_per_cpu_second / scalar : 1.0, two.hops_per_second / (2.0 * one.hops_per_second),
                   two.hops_per_cpu_second / one.hops_per_cpu_second);
       std::fflush(stdout);
     }
   }
   std::printf("parallel efficiency target: effic. >= 0.95 at 2 threads (wall; cpu-eff. is per CPU-second)\n");
-  std::printf("over the paper's bed, widest lanes, 1 thread: random bed %.3f, default bed %.3f\n\n",
-              random_widest / regular_widest, default_widest / regular_widest);
+  bed_ratios("random bed", random_widest, regular_widest);
+  bed_ratios("default bed", default_widest, regular_widest);
+  std::printf("\n");
 }
 }  // namespace
 
@@ -121,18 +136,20 @@ int main(int argc, char** argv) {
   std::string scene_path = (std::filesystem::path(__FILE__).parent_path().parent_path() / "experiments" /
                             "default.toml").string();
   double seconds = 1.0;
-  bool lanes_only = false;
+  bool lanes_only = false, beds_only = false;
   for (int k = 1; k < argc; ++k) {
     const std::string a = argv[k];
     if (a == "--seconds" && k + 1 < argc)
       seconds = std::atof(argv[++k]);
     else if (a == "--lanes-only")
       lanes_only = true;
+    else if (a == "--beds-only")
+      lanes_only = beds_only = true;
     else
       scene_path = a;
   }
   std::printf("bench_ensemble: %s, ~%.3g s per run, best of 3\n", scene_path.c_str(), seconds);
-  scalar_versus_lanes(scene_path, seconds);
+  scalar_versus_lanes(scene_path, seconds, beds_only);
   if (lanes_only) return 0;
   struct Variant {
     const char* name;

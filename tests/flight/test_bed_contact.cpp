@@ -207,3 +207,71 @@ TEST_CASE("random bed: a flight ends on the contact circle of the sphere it repo
   INFO(flown << " of 400 takeoffs at 63 degrees left their pocket (most: > 90 %)");
   CHECK(flown > 360);
 }
+
+namespace {
+// LaneBedClearance's rule, from the spheres themselves: the step from a to e (x, y, u, v) stays above the random
+// bed when v does not turn from down to up and both ends are above the highest contact circle near them (the
+// spheres centred within 1 + j of the ends' x span, while x moves one way), or above the highest one of all.
+bool clear_by_definition(const BedGeometry& g, std::uint64_t key, double phase, const std::array<double, 4>& a,
+                         const std::array<double, 4>& e) {
+  if (a[3] < 0.0 && e[3] > 0.0) return false;
+  const double top = bed_contact_top(g);
+  if (a[1] > top && e[1] > top) return true;
+  if ((a[2] > 0.0) != (e[2] > 0.0)) return false;
+  const auto k0 = static_cast<std::int64_t>(std::floor(std::min(a[0], e[0]) - 1.0 - phase - g.spacing_jitter));
+  const auto k1 = static_cast<std::int64_t>(std::floor(std::max(a[0], e[0]) + 1.0 - phase + g.spacing_jitter)) + 1;
+  if (k1 - k0 > flight::BedContactEvent::kWindow) return false;
+  double local = -std::numeric_limits<double>::infinity();
+  for (std::int64_t k = k0; k <= k1; ++k) local = std::max(local, random_bed_sphere(g, key, k).y + 1.0);
+  return a[1] > local && e[1] > local;
+}
+
+// The steps of `count` batches of W lanes, checked twice (the first check draws the lanes' rows of spheres);
+// returns how many the second check cleared below the highest circle top.
+template <int W>
+int check_lane_clearance(const BedGeometry& g, std::uint64_t key, int count, Engine& engine) {
+  boost::random::uniform_real_distribution<double> x(0.0, 40.0), dx(-0.6, 1.6), y(0.2, 1.4), w(-1.0, 1.0),
+      phase(-0.5, 0.5);
+  int low_clear = 0;
+  for (int batch = 0; batch < count; ++batch) {
+    flight::LaneBedClearance<W> clearance(g);
+    std::array<Lane<W>, 4> a{}, e{};
+    std::array<double, W> phases{};
+    for (int j = 0; j < W; ++j) {
+      phases[j] = phase(engine);
+      clearance.start(j, phases[j]);
+      a[0][j] = x(engine);
+      e[0][j] = a[0][j] + dx(engine);
+      for (int i = 1; i < 4; ++i) {
+        a[i][j] = i == 1 ? y(engine) : w(engine);
+        e[i][j] = i == 1 ? y(engine) : w(engine);
+      }
+    }
+    LaneMask<W> all{};
+    for (int j = 0; j < W; ++j) all.m[j] = -1;
+    const auto top_of = [&](int, std::int64_t k) { return random_bed_sphere(g, key, k).y + 1.0; };
+    const LaneMask<W> first = clearance.clear(a, e, all, top_of), second = clearance.clear(a, e, all, top_of);
+    for (int j = 0; j < W; ++j) {
+      const std::array<double, 4> aj{a[0][j], a[1][j], a[2][j], a[3][j]}, ej{e[0][j], e[1][j], e[2][j], e[3][j]};
+      const bool expected = clear_by_definition(g, key, phases[j], aj, ej);
+      INFO("lane " << j << " of width " << W << ": a = (" << aj[0] << ", " << aj[1] << "), e = (" << ej[0] << ", "
+                   << ej[1] << ")");
+      REQUIRE(second[j] == expected);
+      REQUIRE((!first[j] || expected));  // before its row is drawn a lane clears only above every sphere
+      low_clear += expected && !(aj[1] > bed_contact_top(g) && ej[1] > bed_contact_top(g));
+    }
+  }
+  return low_clear;
+}
+}  // namespace
+
+TEST_CASE("random bed: the lanes' clearance check clears a step exactly when its rule says, at every width",
+          "[flight][landing]") {
+  const BedGeometry g{BedGeometryKind::Random, 0.2, 0.1};
+  Engine engine = make_stream(11, 0);
+  const int low8 = check_lane_clearance<8>(g, 1234, 1000, engine);
+  const int low1 = check_lane_clearance<1>(g, 1234, 8000, engine);
+  INFO(low8 << " and " << low1 << " of 8000 steps cleared below the highest contact circle of the bed");
+  CHECK(low8 > 400);
+  CHECK(low1 > 400);
+}

@@ -44,7 +44,7 @@ class Flights {
   using State = typename Sys::State;
   Flights(const FlightSetup& m, const Sys& sys)
       : m_(m), limits_{m.scene.integrator.max_steps, m.top, m.scene.integrator.max_hop_time, m.bed_contact}, sys_(sys),
-        st_(m.scene.integrator.rtol, m.scene.integrator.atol) {
+        st_(m.scene.integrator.rtol, m.scene.integrator.atol), clearance_(m.bed) {
     if constexpr (kTurbulent) sys_.flow.lanes = &lane_paths_;  // lane j sees paths_[j], as lane vectors
   }
 
@@ -58,6 +58,7 @@ class Flights {
       if (active == 0) break;
       const LaneMask<W> accepted = st_.try_step(sys_);
       advance_histories(accepted);
+      const LaneMask<W> clear = clear_of_bed(accepted);
       for (int j = 0; j < W; ++j) {
         if (!lanes_[j].active) continue;
         if (!accepted[j]) {
@@ -65,7 +66,7 @@ class Flights {
           continue;
         }
         lanes_[j].tries = 0;
-        if (FlightStatus status{}; events(j, status)) active -= end_flight(feeder, j, status);
+        if (FlightStatus status{}; events(j, clear[j], status)) active -= end_flight(feeder, j, status);
       }
     }
   }
@@ -172,6 +173,15 @@ class Flights {
     return lanes_[j].contact.locate_in(LaneView<St>{st_, j}, t0, te);
   }
 
+  // The active lanes just accepted whose step provably stays above the sphere-row bed (none without one).
+  LaneMask<W> clear_of_bed(const LaneMask<W>& accepted) {
+    LaneMask<W> lanes{};
+    if (!limits_.bed_contact) return lanes;
+    for (int j = 0; j < W; ++j) lanes.m[j] = accepted.m[j] && lanes_[j].active ? -1 : 0;
+    return clearance_.clear(st_.accepted_starts(), st_.states(), lanes,
+                            [&](int j, std::int64_t k) { return lanes_[j].contact.circle_top(k); });
+  }
+
   // The step failures: max_steps accepted steps, a step size underflow, 100 rejections in a row.
   bool fails_before_try(int j) const {
     const double h = st_.step_size(j), t = st_.current_time(j);
@@ -181,11 +191,14 @@ class Flights {
 
   // After lane j's accepted step: the impact (within the part of the step before a collision), the apex, the
   // trajectory, the surface, the time limit, then the collision and the fluid clock; true when the flight ends.
+  // `clear`: the step stays above the sphere-row bed (clear_of_bed), which then needs no search.
   // A flight without the rare events (a sphere-row bed, grain collisions, an observer) takes the loop compiled
   // without their checks.
-  bool events(int j, FlightStatus& status) { return lanes_[j].plain ? events<false>(j, status) : events<true>(j, status); }
+  bool events(int j, bool clear, FlightStatus& status) {
+    return lanes_[j].plain ? events<false>(j, clear, status) : events<true>(j, clear, status);
+  }
   template <bool kRare>
-  bool events(int j, FlightStatus& status) {
+  bool events(int j, bool clear, FlightStatus& status) {
     LaneState& l = lanes_[j];
     LaneView<St> view{st_, j};
     ++l.f.steps;
@@ -193,7 +206,9 @@ class Flights {
     const bool collides = kRare && l.clock.next() <= t1;
     const double t_stop = collides ? l.clock.next() : t1;
     const bool bed_contact = kRare && limits_.bed_contact;
-    const ImpactEvent impact = bed_contact ? contact(j, t0, t_stop) : ImpactEvent::locate_in(view, t0, t_stop);
+    const ImpactEvent impact = !bed_contact             ? ImpactEvent::locate_in(view, t0, t_stop)
+                               : clear && !collides ? l.contact.passes_above(t_stop)
+                                                    : contact(j, t0, t_stop);
     l.t_end = impact.t;
     l.apex.observe(view, t0, l.t_end);
     if constexpr (kRare) l.recorder.observe(view, t0, t1, l.t_end);
@@ -242,6 +257,7 @@ class Flights {
     l = LaneState{true, plain, 0, 0.0, ApexObserver{y0}, Flight{}, job, CollisionClock{}, BedContactEvent(job.place, m_.bed, job.spheres),
                   TrajectoryRecorder(m_, job.observer, job.dense_samples)};
     l.f.takeoff_velocity = job.takeoff;
+    if (m_.bed_contact) clearance_.start(j, job.place.phase);
     State x{};
     x[1] = y0;
     x[2] = job.takeoff.x() / m_.U;
@@ -269,6 +285,7 @@ class Flights {
   const Limits limits_;
   Sys sys_;  // its flow's lanes point at lane_paths_ (turbulent flows)
   St st_;
+  LaneBedClearance<W> clearance_;
   std::array<LaneState, W> lanes_{};
   std::array<FluidPath, W> paths_{};  // each lane's copy of its grain's fluid path during a hop
   LaneFluidPaths lane_paths_;          // paths_ as lane vectors, for the right-hand side on Lane<W>

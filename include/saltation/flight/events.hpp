@@ -209,6 +209,15 @@ class BedContactEvent {
       : start_(start), bed_(bed), shared_(spheres), own_(bed, start.key), top_(bed_contact_top(bed)),
         lowest_(kPocket - (bed.periodic() ? 0.0 : kElevationTruncation * bed.elevation_sd)) {}
   double start_height() const { return start_.y; }
+  static constexpr int kWindow = 8;  // the most spheres local_top takes the top of
+
+  // A step that LaneBedClearance found above the bed, ended at te: what locate_in returns for it.
+  ImpactEvent passes_above(double te) {
+    cleared_ = true;
+    return {false, te};
+  }
+  // The top of the contact circle of the random bed's sphere k (local_top's values).
+  double circle_top(std::int64_t k) const { return sphere(k).y + 1.0; }
 
   template <class Stepper>
   [[gnu::always_inline]] ImpactEvent locate_in(const Stepper& st, double t0, double te) {
@@ -262,7 +271,6 @@ class BedContactEvent {
   static constexpr double kSamples = 16.0;
   static constexpr double kChord = 0.02;
   static constexpr double kPocket = 0.36602540378443865;
-  static constexpr int kWindow = 8;  // the most spheres local_top takes the top of
   using Point = std::array<double, 4>;  // x, y, u, v
 
   // Whether the path between the step's ends a and e stays above every contact circle: its ends above the highest
@@ -293,7 +301,7 @@ class BedContactEvent {
     const std::int64_t k0 = index_floor(xa - start_.phase - j), k1 = index_floor(xb - start_.phase + j) + 1;
     if (k1 - k0 > kWindow) return top_;
     double top = -std::numeric_limits<double>::infinity();
-    for (std::int64_t k = k0; k <= k1; ++k) top = std::max(top, sphere(k).y + 1.0);
+    for (std::int64_t k = k0; k <= k1; ++k) top = std::max(top, circle_top(k));
     return top;
   }
 
@@ -330,6 +338,60 @@ class BedContactEvent {
   BedSphereCache own_;
   double top_ = 0.5, lowest_ = kPocket;
   bool cleared_ = false;  // the gap has been positive: the grain is off the bed
+};
+
+// BedContactEvent's above_bed for every lane's accepted step at once, by the same rule from the same values (so
+// with the same outcome): the lanes it clears skip the scalar search (the random bed's contact search in lanes,
+// docs/performance.md). Each lane keeps the contact-circle tops of kSpan spheres in a row of its grain's bed; a
+// lane whose window of spheres leaves its row is left to the scalar check this step, and its row is redrawn.
+template <int W>
+class LaneBedClearance {
+ public:
+  using L = Lane<W>;
+  LaneBedClearance() = default;
+  explicit LaneBedClearance(const BedGeometry& bed)
+      : top_(bed_contact_top(bed)), jitter_(bed.spacing_jitter), periodic_(bed.periodic()) {}
+
+  // Lane j starts a hop over the bed row of `phase`: its row of tops is drawn at its first low step.
+  void start(int j, double phase) {
+    phase_[j] = phase;
+    first_[j] = std::numeric_limits<double>::quiet_NaN();
+  }
+  // Of `lanes`, those whose step from a to e (the states at its ends) stays above the bed. top_of(j, k): the
+  // circle top of sphere k under lane j (BedContactEvent::circle_top).
+  template <class State, class TopOf>
+  LaneMask<W> clear(const State& a, const State& e, const LaneMask<W>& lanes, const TopOf& top_of) {
+    const LaneMask<W> no_lowest = !(a[3] < 0.0 && e[3] > 0.0), high = a[1] > top_ && e[1] > top_;
+    if (periodic_) return lanes && no_lowest && high;
+    const LaneMask<W> ua = a[2] > 0.0, ue = e[2] > 0.0, one_way = (ua && ue) || (!ua && !ue);
+    const L k0 = lane_floor(lane_min(a[0], e[0]) - 1.0 - phase_ - jitter_);
+    const L k1 = lane_floor(lane_max(a[0], e[0]) + 1.0 - phase_ + jitter_) + 1.0;
+    const L m0 = k0 - first_, m1 = k1 - first_;
+    const LaneMask<W> narrow = one_way && k1 - k0 <= static_cast<double>(BedContactEvent::kWindow);
+    const LaneMask<W> inside = m0 >= 0.0 && m1 < static_cast<double>(kSpan);
+    L local = -std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kSpan; ++i) {
+      const L at = static_cast<double>(i);
+      local = select(at >= m0 && at <= m1, lane_max(local, tops_[i]), local);
+    }
+    const LaneMask<W> low = narrow && inside && a[1] > local && e[1] > local;
+    const LaneMask<W> redraw = lanes && no_lowest && !high && narrow && !inside;
+    for (int j = 0; j < W; ++j)
+      if (redraw[j]) fill(j, static_cast<std::int64_t>(k0[j]), top_of);
+    return lanes && no_lowest && (high || low);
+  }
+
+ private:
+  static constexpr int kSpan = 16;
+  template <class TopOf>
+  void fill(int j, std::int64_t k0, const TopOf& top_of) {
+    first_[j] = static_cast<double>(k0 - 1);
+    for (int i = 0; i < kSpan; ++i) tops_[i][j] = top_of(j, k0 - 1 + i);
+  }
+  double top_ = 0.5, jitter_ = 0.0;
+  bool periodic_ = true;
+  L phase_ = 0.0, first_ = std::numeric_limits<double>::quiet_NaN();  // first_: the row's first sphere index
+  std::array<L, kSpan> tops_{};
 };
 
 // Event: the stochastic grain-collision clock, Poisson arrivals of rate 1 / t_mft (never when off).

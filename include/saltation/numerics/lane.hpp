@@ -92,6 +92,19 @@ template <int W>
   return r;
 }
 
+template <int W>
+[[gnu::always_inline]] inline LaneMask<W> operator||(const LaneMask<W>& a, const LaneMask<W>& b) {
+  LaneMask<W> r;
+  for (int i = 0; i < W; ++i) r.m[i] = a.m[i] | b.m[i];
+  return r;
+}
+template <int W>
+[[gnu::always_inline]] inline LaneMask<W> operator!(const LaneMask<W>& a) {
+  LaneMask<W> r;
+  for (int i = 0; i < W; ++i) r.m[i] = ~a.m[i];
+  return r;
+}
+
 // c ? a : b, lane by lane (both sides are evaluated).
 [[gnu::always_inline]] inline double select(bool c, double a, double b) { return c ? a : b; }
 template <int W>
@@ -126,6 +139,13 @@ template <int W>
 [[gnu::always_inline]] inline Lane<W> sqrt(const Lane<W>& a) {  // correctly rounded: the same bits as std::sqrt
   Lane<W> r;
   for (int i = 0; i < W; ++i) r.v[i] = std::sqrt(a.v[i]);
+  return r;
+}
+
+template <int W>
+[[gnu::always_inline]] inline Lane<W> lane_floor(const Lane<W>& a) {
+  Lane<W> r;
+  for (int i = 0; i < W; ++i) r.v[i] = std::floor(a.v[i]);
   return r;
 }
 

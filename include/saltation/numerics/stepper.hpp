@@ -241,6 +241,10 @@ class RungeKutta {
     for (std::size_t i = 0; i < N; ++i) s[i] = x_[i][j];
     return s;
   }
+  // Every lane's state, and the state at the start of the step that the last attempt accepted (of the lanes it
+  // accepted: previous_state(j), as lanes).
+  const State& states() const { return x_; }
+  const State& accepted_starts() const { return stages_[cur_].x; }
   // Lane j's state at previous_time(j): its dense polynomial's constant term.
   Scalar previous_state(int j) const {
     Scalar s;
