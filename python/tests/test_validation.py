@@ -217,3 +217,26 @@ def test_velocity_fit_leaves_out_stages_below_the_threshold():
     law = 11.5 * (1 - 0.7 * stages ** -0.5)
     law[:2] = [50.0, math.nan]  # far off the law: would spoil the fit if used
     assert validation.velocity_fit(stages, law) == pytest.approx((11.5, 0.7))
+
+
+def test_lattice_amplitude_finds_a_comb_and_not_a_smooth_density():
+    """A length density 1 + a cos(2 pi L) over whole periods gives a/2; a smooth one stays within the noise."""
+    rng = np.random.default_rng(3)
+    smooth = rng.gamma(4.0, 2.0, 200_000)
+    amp, noise, n = validation.lattice_amplitude(smooth)
+    assert n > 100_000 and amp < 4 * noise
+    x = rng.uniform(1.5, 10.5, 400_000)  # rejection to 1 + 0.4 cos(2 pi L)
+    comb = x[rng.uniform(0.0, 1.4, x.size) < 1.0 + 0.4 * np.cos(2 * np.pi * x)]
+    amp, noise, _ = validation.lattice_amplitude(comb)
+    assert amp == pytest.approx(0.2, abs=4 * noise)
+
+
+def test_first_bin_ratio_counts_the_excess_of_short_hops():
+    lengths = np.concatenate([np.full(300, 0.2), np.full(100, 0.7), np.full(100, 1.2), np.full(50, -0.2)])
+    assert validation.first_bin_ratio(lengths) == pytest.approx(3.0)
+    assert math.isnan(validation.first_bin_ratio(np.array([0.1, 5.0])))
+
+
+def test_lattice_table_has_a_row_per_run(sand_run):
+    table = validation.lattice_table([sand_run])
+    assert table[1][0] == sand_run.name and int(table[1][1]) > 0 and float(table[1][2]) >= 0.0

@@ -26,7 +26,7 @@ import re
 import sys
 import tomllib
 from dataclasses import dataclass
-from typing import Dict, List
+from typing import Dict, List, Tuple
 
 import numpy as np
 
@@ -218,6 +218,41 @@ def cut_rows(run: CaseRun, cuts=CUTS_D) -> List[List[str]]:
 def cut_table(runs: List[CaseRun]) -> List[List[str]]:
     head = ["case", "lowest point ≥ [D]", "hops kept", "length [D]", "centre height [D]", "lowest point [D]"]
     return [head] + [row for run in runs for row in cut_rows(run)]
+
+
+# ---------------------------------------------------------------- the bed's spacing in the hop lengths
+LATTICE_SPAN_D = (1.5, 10.5)  # the lengths whose period-1-D content is measured (D): whole periods, past the pops
+
+
+def lattice_amplitude(lengths) -> Tuple[float, float, int]:
+    """|<exp(2 pi i L / D)>| over the lengths inside LATTICE_SPAN_D, its noise level 1/sqrt(n) and n.
+
+    A density smooth over many periods of 1 D gives 0 (within the noise); landings locked to bed grains one D
+    apart give the density's relative modulation at that period over 2 (a density 1 + a cos(2 pi L) gives a/2)."""
+    lo, hi = LATTICE_SPAN_D
+    x = np.asarray(lengths, dtype=float)
+    x = x[(x > lo) & (x < hi)]
+    if x.size == 0:
+        return math.nan, math.nan, 0
+    return float(abs(np.mean(np.exp(2j * math.pi * x)))), 1.0 / math.sqrt(x.size), int(x.size)
+
+
+def first_bin_ratio(lengths, width: float = 0.5) -> float:
+    """Hops in [0, width) D over the mean count per width in [width, 3 width): the pocket pops' excess."""
+    x = np.asarray(lengths, dtype=float)
+    first = np.count_nonzero((x >= 0.0) & (x < width))
+    after = np.count_nonzero((x >= width) & (x < 3.0 * width)) / 2.0
+    return first / after if after > 0 else math.nan
+
+
+def lattice_table(runs: List[CaseRun]) -> List[List[str]]:
+    head = ["case", "hops in 1.5–10.5 D", "period-1-D amplitude a/2", "noise level", "first 0.5 D bin / next two"]
+    rows = []
+    for run in runs:
+        amp, noise, n = lattice_amplitude(run.ens.samples["length"])
+        rows.append([run.name, str(n), f"{amp:.3f}", f"{noise:.3f}",
+                     f"{first_bin_ratio(run.ens.samples['length']):.2f}"])
+    return [head] + rows
 
 
 # ---------------------------------------------------------------- tables out
@@ -520,6 +555,7 @@ def build(out: str, figures: str, timing: str = None, pdf: bool = False) -> List
         written += write_table(comparison_table(rows), os.path.join(figures, "comparison"))
         written += write_table(correlation_table(corr), os.path.join(figures, "correlation"))
         written += write_table(cut_table(runs), os.path.join(figures, "saltation_cut"))
+        written += write_table(lattice_table(runs), os.path.join(figures, "lattice"))
     for run, c in zip(runs, corr):
         written += plot_histograms(run, os.path.join(figures, f"hist_{run.name}.png"), pdf)
         written += plot_joint(run, c, os.path.join(figures, f"joint_{run.name}.png"), pdf)
