@@ -22,7 +22,7 @@ ENGINE_QUANTITIES = {"length", "height", "duration", "takeoff_angle", "incidence
 def test_reader_reads_what_the_run_summarised(run):
     path, summary = run
     ens = read_ensemble(path)
-    assert ens.version == (3, 0)
+    assert ens.version == (3, 1)
     assert (ens.seed, ens.grains, ens.hops_per_grain, ens.burn_in) == (5, 300, 10, summary["burn_in"])
     assert "# --set ensemble.grains=300" in ens.scene
     assert set(ens.quantities) == ENGINE_QUANTITIES == set(summary["quantities"])

@@ -63,23 +63,24 @@ std::string flight_engine(const Scene& scene) {
 std::vector<Hop> trace_grain(const Scene& scene, const Vec2& takeoff, std::uint64_t hops, int dense_samples,
                              std::uint64_t grain, const TrajectorySink& sink) {
   const SaltationModel model(scene);
+  const Entrainment entrainment(scene, model.turbulence());
   Engine engine = make_stream(scene.ensemble.seed, grain);
+  detail::GrainWalk walk(scene, entrainment, takeoff, hops, engine, model.start_fluid(engine), model.bed_level());
   std::vector<Hop> flown;
   double t0 = 0.0, x0 = 0.0;
+  // Every flight in turn, a rock's with the hop after it (the walk's index of the hop in flight).
   const TrajectoryObserver observer = [&](const TrajectorySample& s) {
-    TrajectoryPoint p{flown.size(), s};
+    TrajectoryPoint p{walk.hops_flown(), s};
     p.sample.t += t0;
     p.sample.position.x() += x0;
     sink(p);
   };
-  follow_grain(
-      model, takeoff, hops, engine,
-      [&](const Hop& hop) {
-        flown.push_back(hop);
-        t0 += hop.flight.duration;
-        x0 += hop.flight.length;
-      },
-      observer, dense_samples);
+  detail::fly_walk(
+      walk, model, engine, [&](const Hop& hop) { flown.push_back(hop); }, observer, dense_samples, nullptr,
+      [&](const Flight& f) {
+        t0 += f.duration;
+        x0 += f.length;
+      });
   return flown;
 }
 

@@ -45,17 +45,20 @@ void measure(Hop& hop, const Scene& scene, double takeoff, double bed_level) {
 }
 
 // The bed phase after a landing that did not clear the next pocket's rim; returns the next takeoff velocity. On
-// the random bed the next hop starts where the grain lifted off (`place`, in the frame of the landing `end`).
+// the random bed the next hop starts where the grain lifted off (`place`, in the frame of the landing `end`), from
+// the pocket `lifted_from`.
 Vec2 roll(Hop& hop, const PocketBed& bed, const ArcState& state, FluidPath& fluid, Engine& engine,
-          const BedPlace& end, BedPlace& place, bool periodic) {
+          const BedPlace& end, BedPlace& place, bool periodic, std::optional<PocketSite>& lifted_from) {
   BedPhase phase = bed.run(state, fluid, engine);
   hop.rest_time = phase.rested ? phase.rest_time : std::numeric_limits<double>::quiet_NaN();
   hop.reentrained = phase.lifted_off;
   hop.stayed_at_rest = !phase.lifted_off;
   hop.rolling = std::move(phase.steps);
+  lifted_from.reset();
   if (!periodic) {
     const Vec2 c = bed.centre(phase.end);
     place = place_at(end, c.x() + end.phase, c.y(), false);
+    if (phase.lifted_off) lifted_from = PocketSite{phase.end.key, phase.end.sphere};
   }
   return phase.velocity;
 }
@@ -148,7 +151,36 @@ Rebound GrainWalk::splash_landed(const Flight& flight) {
   return r;
 }
 
-Hop GrainWalk::land(const Flight& flight) {
+bool GrainWalk::rocks_back(const Hop& hop, const PocketSite& site) const {
+  return held_ && lifted_from_ && hop.start == StartKind::Entrainment && site.key == lifted_from_->key &&
+         site.sphere == lifted_from_->sphere;
+}
+
+void GrainWalk::rock(const Hop& hop, const ArcState& settled) {
+  i_ = hop.index;  // no hop
+  Hop after;
+  v_ = roll(after, *entrainment_.pockets(), settled, fluid_, engine_, hop.flight.end, place_, false, lifted_from_);
+  Hop& held = *held_;
+  const auto or_zero = [](double t) { return std::isfinite(t) ? t : 0.0; };
+  held.rest_time = or_zero(held.rest_time) + hop.flight.duration + or_zero(after.rest_time);  // rocking is resting
+  held.reentrained = after.reentrained;
+  held.stayed_at_rest = after.stayed_at_rest;
+  held.rolling.insert(held.rolling.end(), after.rolling.begin(), after.rolling.end());
+  held.rocks.count += 1;
+  held.rocks.steps += hop.flight.steps;
+  held.rocks.rhs_evaluations += hop.flight.rhs_evaluations;
+  held.rocks.grain_collisions += hop.flight.grain_collisions;
+  ended_ = !after.reentrained;
+}
+
+void GrainWalk::release(std::vector<Hop>& completed) {
+  if (held_) completed.push_back(std::move(*held_));
+  held_.reset();
+}
+
+void GrainWalk::finish(std::vector<Hop>& completed) { release(completed); }
+
+void GrainWalk::land(const Flight& flight, std::vector<Hop>& completed) {
   Hop hop;
   hop.index = i_++;
   hop.start = start_;
@@ -177,13 +209,19 @@ Hop GrainWalk::land(const Flight& flight) {
       takeoff_angle_ = hop.rebound.takeoff_angle;
     } else {
       hop.outcome = Outcome::Deposition;
+      if (bed && rocks_back(hop, site)) return rock(hop, *settled);
       if (scene_.bed.on_failure == FailurePolicy::Reentrain && i_ < hops_)
-        v_ = bed ? roll(hop, *bed, *settled, fluid_, engine_, hop.flight.end, place_, periodic) : rest(hop, entrainment_, fluid_, engine_);
+        v_ = bed ? roll(hop, *bed, *settled, fluid_, engine_, hop.flight.end, place_, periodic, lifted_from_)
+                 : rest(hop, entrainment_, fluid_, engine_);
       ended_ = !hop.reentrained;
     }
   }
   measure(hop, scene_, takeoff, bed_level_);
-  return hop;
+  release(completed);
+  if (lifted_from_ && hop.reentrained)
+    held_ = std::move(hop);
+  else
+    completed.push_back(std::move(hop));
 }}  // namespace detail
 
 std::uint64_t follow_grain(const SaltationModel& model, const Vec2& takeoff, std::uint64_t hops, Engine& engine,
@@ -198,10 +236,27 @@ std::uint64_t follow_grain(const SaltationModel& model, const Entrainment& entra
                            const TrajectoryObserver& observer, int dense_samples, const std::atomic<bool>* cancel) {
   detail::GrainWalk walk(model.scene(), entrainment, takeoff, hops, engine, model.start_fluid(engine),
                          model.bed_level());
+  return detail::fly_walk(walk, model, engine, on_hop, observer, dense_samples, cancel);
+}
+
+std::uint64_t detail::fly_walk(GrainWalk& walk, const SaltationModel& model, Engine& engine,
+                               const std::function<void(const Hop&)>& on_hop, const TrajectoryObserver& observer,
+                               int dense_samples, const std::atomic<bool>* cancel,
+                               const std::function<void(const Flight&)>& after_flight) {
+  std::vector<Hop> completed;
+  const auto hand_on = [&] {
+    for (const Hop& hop : completed) on_hop(hop);
+    completed.clear();
+  };
   while (walk.wants_hop()) {
     if (cancel && cancel->load(std::memory_order_relaxed)) break;
-    on_hop(walk.land(model.fly(walk.takeoff(), engine, walk.fluid(), observer, dense_samples, walk.place())));
+    const Flight flight = model.fly(walk.takeoff(), engine, walk.fluid(), observer, dense_samples, walk.place());
+    if (after_flight) after_flight(flight);
+    walk.land(flight, completed);
+    hand_on();
   }
+  walk.finish(completed);
+  hand_on();
   return walk.hops_flown();
 }
 

@@ -1,10 +1,14 @@
 #pragma once
 // A grain's walk over its hops on the bed (docs/model.md, "Bed"): takeoff, flight, splash or deposition and rest.
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <vector>
 
 #include "saltation/ensemble/ensemble.hpp"
 #include "saltation/ensemble/entrainment.hpp"
+#include "saltation/ensemble/rolling.hpp"
 
 namespace saltation::detail {
 
@@ -35,13 +39,23 @@ class GrainWalk {
   std::uint64_t hops_flown() const { return i_; }
   void stop() { ended_ = true; }
 
-  // Completes a hop from its flight: the splash, a deposition's rest, the values.
-  Hop land(const Flight& flight);
+  // Completes a hop from its flight (the splash, a deposition's rest, the values) and appends to `completed` the
+  // hops whose bed phase is over. A deposition that lifts off from a pocket of the random bed is held until the
+  // next flight: one that falls back into the pocket it left is no hop but part of that bed phase (rock).
+  void land(const Flight& flight, std::vector<Hop>& completed);
+  // Appends the held hop, if any: after the last flight.
+  void finish(std::vector<Hop>& completed);
 
  private:
   // The splash of a landed flight; sets place_ to where the next hop starts (the rebound's contact point, or the
   // plane or pocket of a deposit).
   Rebound splash_landed(const Flight& flight);
+  // Whether the deposition `hop` at `site` ends a flight that left that same pocket (the held hop's lift-off).
+  bool rocks_back(const Hop& hop, const PocketSite& site) const;
+  // The flight of `hop`, a lift-off that fell back into its pocket, and the bed phase from `settled` after it,
+  // added to the held hop's bed phase.
+  void rock(const Hop& hop, const ArcState& settled);
+  void release(std::vector<Hop>& completed);
 
   const Scene& scene_;
   const Entrainment& entrainment_;
@@ -55,6 +69,15 @@ class GrainWalk {
   BedSphereCache spheres_;
   StartKind start_ = StartKind::Entrainment;
   bool ended_ = false;
+  std::optional<Hop> held_;                // the last deposition, while a rock may still add to its bed phase
+  std::optional<PocketSite> lifted_from_;  // the pocket of the last lift-off (random bed, moment-balance)
 };
+
+// Flies `walk`'s flights until it wants no hop more (or `cancel` is set, between hops), handing its completed hops
+// to on_hop and each flight to after_flight (when given); returns the hops flown.
+std::uint64_t fly_walk(GrainWalk& walk, const SaltationModel& model, Engine& engine,
+                       const std::function<void(const Hop&)>& on_hop, const TrajectoryObserver& observer,
+                       int dense_samples, const std::atomic<bool>* cancel,
+                       const std::function<void(const Flight&)>& after_flight = {});
 
 }  // namespace saltation::detail

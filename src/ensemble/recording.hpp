@@ -65,7 +65,7 @@ struct alignas(64) Tally {
   std::vector<JointHistogram> joint;
   std::array<std::uint64_t, kOutcomeCount> outcomes{};
   std::uint64_t reentrainments = 0, stayed_at_rest = 0, hops_flown = 0, steps = 0, rhs_evaluations = 0,
-                grain_collisions = 0;
+                grain_collisions = 0, rocks = 0;
 
   explicit Tally(const Scene& scene) : all(scene), rebound(scene), joint(joint_histograms(scene)) {}
   void merge(const Tally& o) {
@@ -79,6 +79,7 @@ struct alignas(64) Tally {
     steps += o.steps;
     rhs_evaluations += o.rhs_evaluations;
     grain_collisions += o.grain_collisions;
+    rocks += o.rocks;
   }
   // Every count in one flat vector, for an exact sum over the ranks; unpacked() reads it back.
   std::vector<std::uint64_t> packed() const {
@@ -90,7 +91,7 @@ struct alignas(64) Tally {
       v.insert(v.end(), {h.outside, h.nonfinite});
     }
     v.insert(v.end(), outcomes.begin(), outcomes.end());
-    v.insert(v.end(), {reentrainments, stayed_at_rest, hops_flown, steps, rhs_evaluations, grain_collisions});
+    v.insert(v.end(), {reentrainments, stayed_at_rest, hops_flown, steps, rhs_evaluations, grain_collisions, rocks});
     return v;
   }
   static Tally unpacked(const Scene& scene, const std::vector<std::uint64_t>& v) {
@@ -104,8 +105,8 @@ struct alignas(64) Tally {
       h.nonfinite = *at++;
     }
     for (auto& o : t.outcomes) o = *at++;
-    for (std::uint64_t* c :
-         {&t.reentrainments, &t.stayed_at_rest, &t.hops_flown, &t.steps, &t.rhs_evaluations, &t.grain_collisions})
+    for (std::uint64_t* c : {&t.reentrainments, &t.stayed_at_rest, &t.hops_flown, &t.steps, &t.rhs_evaluations,
+                             &t.grain_collisions, &t.rocks})
       *c = *at++;
     return t;
   }
@@ -160,9 +161,10 @@ struct GrainRecorder {
     tally.reentrainments += hop.reentrained;
     tally.stayed_at_rest += hop.stayed_at_rest;
     if (std::isfinite(hop.rest_time)) batch.s.rest.add(hop.rest_time * per_D_ustar);
-    tally.steps += hop.flight.steps;
-    tally.rhs_evaluations += hop.flight.rhs_evaluations;
-    tally.grain_collisions += hop.flight.grain_collisions;
+    tally.steps += hop.flight.steps + hop.rocks.steps;
+    tally.rhs_evaluations += hop.flight.rhs_evaluations + hop.rocks.rhs_evaluations;
+    tally.grain_collisions += hop.flight.grain_collisions + hop.rocks.grain_collisions;
+    tally.rocks += hop.rocks.count;
     const auto& v = hop.values;
     if (pending) pair(kIncidenceTakeoff, pending_incidence, v[static_cast<int>(Quantity::TakeoffAngle)]);
     pending = false;

@@ -169,6 +169,7 @@ EnsembleResult collect(const BatchRun& run, const Tally& total) {
   r.quantities_rebound = quantity_stats(run, total.rebound, &BatchStats::rebound);
   r.rest = rest_stats(run, total.stayed_at_rest);
   r.rolling = rolling_stats(run);
+  r.rolling.rocks = total.rocks;
   for (int j = 0; j < kJointCount; ++j) {
     CoMoments pooled;
     for (const auto& bm : run.moments) pooled.merge(bm.s.joint[j]);

@@ -51,7 +51,7 @@ class LaneBatches final : public flight::LaneFeeder {
   }
   void done(int lane, const Flight& flight) override {
     Grain& g = grains_[lane];
-    g.hops.push_back(g.walk->land(flight));
+    g.walk->land(flight, g.hops);
     if (g.index == batches_.at(g.batch).next_record) record_held(g);
   }
 
@@ -107,6 +107,7 @@ class LaneBatches final : public flight::LaneFeeder {
 
   // Ends a grain: recorded now if it is its batch's next, else held; then the held grains next in order.
   void finish_grain(Grain& g) {
+    g.walk->finish(g.hops);
     run_.tallies[thread_].hops_flown += g.walk->hops_flown();
     g.walk.reset();
     const auto it = batches_.find(g.batch);

@@ -103,6 +103,7 @@ void write_rolling(H5Writer& file, const RollingStats& r, const Scene& scene) {
   write_stat(file, "/rolling", "moving_velocity", r.moving_velocity.value, "velocity of the moving grains", velocity);
   write_stat(file, "/rolling", "moving_velocity_stderr", r.moving_velocity.stderr_of_value,
              "standard error of the moving grains' velocity (batch ratios)", velocity);
+  write_stat(file, "/rolling", "rocks", r.rocks, "lift-offs that fell back into the pocket they left (no hops)");
 }
 
 // /joint/<name>: counts[i, j] over x bin i and y bin j along the scales x and y, and Pearson r of the pairs.

@@ -116,7 +116,8 @@ Json rolling_summary(const RollingStats& r) {
           {"share_rest", r.share_rest},
           {"share_rolling", r.share_rolling},
           {"share_flight", r.share_flight},
-          {"moving_velocity_ustar", r.moving_velocity.value}};
+          {"moving_velocity_ustar", r.moving_velocity.value},
+          {"rocks", r.rocks}};
 }
 }  // namespace
 
@@ -178,12 +179,13 @@ std::string run_report(const EnsembleResult& r) {
                        format_number(r.rest.stderr_of_mean, 3), r.rest.moments.n, r.rest.stayed_at_rest);
   if (r.rolling.share_rolling >= 0.0)
     out += fmt::format("  rolling steps: n={} length {} D, duration {} s, velocity {} u*; time at rest {} %, rolling "
-                       "{} %, in flight {} %; moving grains' velocity {} u*\n",
+                       "{} %, in flight {} %; moving grains' velocity {} u*; {} lift-offs fell back into their "
+                       "pocket\n",
                        r.rolling.length.n, format_number(r.rolling.length.mean_or_nan(), 4),
                        format_number(r.rolling.duration.mean_or_nan(), 4),
                        format_number(r.rolling.velocity.mean_or_nan(), 4), format_number(100.0 * r.rolling.share_rest, 3),
                        format_number(100.0 * r.rolling.share_rolling, 3), format_number(100.0 * r.rolling.share_flight, 3),
-                       format_number(r.rolling.moving_velocity.value, 4));
+                       format_number(r.rolling.moving_velocity.value, 4), r.rolling.rocks);
   if (r.grain_collisions_skipped_dilute) out += "  grain-grain collisions skipped: dilute regime (C < 1e-3)\n";
   const double rate = r.wall_time_s > 0.0 ? static_cast<double>(r.hops_flown) / r.wall_time_s : 0.0;
   const std::string ranks = r.ranks > 1 ? fmt::format("{} ranks x ", r.ranks) : "";

@@ -62,7 +62,7 @@ TEST_CASE("ensemble file: root attributes, histograms and moments as in docs/fil
   REQUIRE(dir.entries() == 1);  // the temporary file was renamed, not copied
   const H5Reader in(path);
   CHECK(in.string_attribute("/", "filetype") == "saltation-ensemble");
-  CHECK(in.int_array_attribute("/", "version") == std::vector<std::int64_t>{3, 0});
+  CHECK(in.int_array_attribute("/", "version") == std::vector<std::int64_t>{3, 1});
   CHECK(in.uint64_attribute("/", "seed") == 42);
   CHECK(in.uint64_attribute("/", "grains") == 16);
   CHECK(in.uint64_attribute("/", "hops_per_grain") == 10);

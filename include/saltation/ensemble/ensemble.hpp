@@ -48,6 +48,11 @@ struct Hop {
   bool stayed_at_rest = false;
   // bed.entrainment = moment-balance: the rolling steps after the landing (rest_time is NaN unless it rested).
   std::vector<RollingStep> rolling;
+  // Lift-offs of the bed phase that fell back into the pocket they left (random bed): no hops, but part of the
+  // rest (their flight time is in rest_time), and the flights' cost.
+  struct Rocks {
+    std::uint64_t count = 0, steps = 0, rhs_evaluations = 0, grain_collisions = 0;
+  } rocks;
   // In the units of units_of(Quantity), indexed by Quantity.
   std::array<double, kQuantityCount> values{};
 };
@@ -156,6 +161,7 @@ struct RollingStats {
   double share_rest = std::numeric_limits<double>::quiet_NaN(), share_rolling = share_rest, share_flight = share_rest;
   // Length over time of the moving grains, flights and rolling steps together, in u* (a flume's particle velocity).
   RatioStat moving_velocity;
+  std::uint64_t rocks = 0;  // lift-offs that fell back into their pocket (Hop::rocks), over every flown hop
 };
 
 struct EnsembleResult {

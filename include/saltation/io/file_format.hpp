@@ -10,7 +10,7 @@ constexpr const char* kTrajectoryFiletype = "saltation-trajectory";
 
 // [major, minor]: major changes when readers must change; minor when datasets or attributes are only added.
 inline const std::vector<std::int64_t>& file_format_version() {
-  static const std::vector<std::int64_t> version{3, 0};
+  static const std::vector<std::int64_t> version{3, 1};
   return version;
 }
 

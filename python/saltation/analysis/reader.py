@@ -459,7 +459,8 @@ def _rest(c: _Checker) -> Dict[str, object]:
 
 
 def _rolling(c: _Checker) -> Dict[str, float]:
-    """/rolling: the time shares, the moving grains' velocity (u*) and the steps' means (D, s, u*) and count."""
+    """/rolling: the time shares, the moving grains' velocity (u*), the steps' means (D, s, u*) and count, and the
+    lift-offs that fell back into their pocket."""
     g = c.node("/rolling", h5py.Group)
     out = {name: c.real(g, name) for name in ("share_rest", "share_rolling", "share_flight", "moving_velocity",
                                               "moving_velocity_stderr")}
@@ -467,6 +468,7 @@ def _rolling(c: _Checker) -> Dict[str, float]:
         s = c.node(f"/rolling/{step}", h5py.Group)
         out[f"step_{step}"], out[f"step_{step}_stderr"] = c.real(s, "mean"), c.real(s, "stderr")
     out["steps"] = c.count(c.node("/rolling/length", h5py.Group), "n")
+    out["rocks"] = c.count(g, "rocks") if _has(g, "rocks") else 0  # from version 3.1
     return out
 
 
