@@ -2,7 +2,7 @@
 # The bed's two models side by side on the default, sand and gravel scenes: the paper's bed (bed.geometry =
 # regular, bed.entrainment = turbulent) against the default (the random bed and moment-balance pockets), as a
 # markdown table on stdout (docs/validation.md, "The bed: paper's and default").
-#   experiments/before_after.sh [GRAINS]    (default 1000 grains x 50 hops per scene; ~3 min on 2 cores)
+#   experiments/before_after.sh [GRAINS]    (default 1000 grains x 50 hops per scene; ~3 s on 2 cores)
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 bin=${SALTATION_BUILD_DIR:-$here/../build}/saltation
