@@ -67,20 +67,26 @@ std::vector<Hop> trace_grain(const Scene& scene, const Vec2& takeoff, std::uint6
   Engine engine = make_stream(scene.ensemble.seed, grain);
   detail::GrainWalk walk(scene, entrainment, takeoff, hops, engine, model.start_fluid(engine), model.bed_level());
   std::vector<Hop> flown;
+  std::vector<TrajectoryPoint> flight;  // the points of the flight in the air, sunk once it has landed
   double t0 = 0.0, x0 = 0.0;
-  // Every flight in turn, a rock's with the hop after it (the walk's index of the hop in flight).
+  std::uint64_t next = 0;  // the index of the hop in the air
   const TrajectoryObserver observer = [&](const TrajectorySample& s) {
-    TrajectoryPoint p{walk.hops_flown(), s};
+    TrajectoryPoint p{next, s};
     p.sample.t += t0;
     p.sample.position.x() += x0;
-    sink(p);
+    flight.push_back(p);
   };
-  detail::fly_walk(
-      walk, model, engine, [&](const Hop& hop) { flown.push_back(hop); }, observer, dense_samples, nullptr,
-      [&](const Flight& f) {
-        t0 += f.duration;
-        x0 += f.length;
-      });
+  // A flight that was no hop (a rock) belongs to the bed phase of the hop before it.
+  const auto landed = [&](const Flight& f) {
+    const std::uint64_t hop = walk.hops_flown() > next ? next : next - 1;
+    for (TrajectoryPoint& p : flight) sink({hop, p.sample});
+    flight.clear();
+    next = walk.hops_flown();
+    t0 += f.duration;
+    x0 += f.length;
+  };
+  detail::fly_walk(walk, model, engine, [&](const Hop& hop) { flown.push_back(hop); }, observer, dense_samples,
+                   nullptr, landed);
   return flown;
 }
 

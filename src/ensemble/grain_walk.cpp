@@ -242,7 +242,7 @@ std::uint64_t follow_grain(const SaltationModel& model, const Entrainment& entra
 std::uint64_t detail::fly_walk(GrainWalk& walk, const SaltationModel& model, Engine& engine,
                                const std::function<void(const Hop&)>& on_hop, const TrajectoryObserver& observer,
                                int dense_samples, const std::atomic<bool>* cancel,
-                               const std::function<void(const Flight&)>& after_flight) {
+                               const std::function<void(const Flight&)>& after_landing) {
   std::vector<Hop> completed;
   const auto hand_on = [&] {
     for (const Hop& hop : completed) on_hop(hop);
@@ -251,8 +251,8 @@ std::uint64_t detail::fly_walk(GrainWalk& walk, const SaltationModel& model, Eng
   while (walk.wants_hop()) {
     if (cancel && cancel->load(std::memory_order_relaxed)) break;
     const Flight flight = model.fly(walk.takeoff(), engine, walk.fluid(), observer, dense_samples, walk.place());
-    if (after_flight) after_flight(flight);
     walk.land(flight, completed);
+    if (after_landing) after_landing(flight);
     hand_on();
   }
   walk.finish(completed);

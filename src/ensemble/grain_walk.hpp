@@ -73,11 +73,11 @@ class GrainWalk {
   std::optional<PocketSite> lifted_from_;  // the pocket of the last lift-off (random bed, moment-balance)
 };
 
-// Flies `walk`'s flights until it wants no hop more (or `cancel` is set, between hops), handing its completed hops
-// to on_hop and each flight to after_flight (when given); returns the hops flown.
+// Flies `walk`'s flights until it wants no hop more (or `cancel` is set, between hops), handing each flight, once
+// the walk has landed it, to after_landing (when given) and the completed hops to on_hop; returns the hops flown.
 std::uint64_t fly_walk(GrainWalk& walk, const SaltationModel& model, Engine& engine,
                        const std::function<void(const Hop&)>& on_hop, const TrajectoryObserver& observer,
                        int dense_samples, const std::atomic<bool>* cancel,
-                       const std::function<void(const Flight&)>& after_flight = {});
+                       const std::function<void(const Flight&)>& after_landing = {});
 
 }  // namespace saltation::detail

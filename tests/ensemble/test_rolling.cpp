@@ -339,3 +339,25 @@ TEST_CASE("a grain that never leaves its pocket rests bed.max_rest_time_D_ustar,
     }
   }
 }
+
+// A trajectory draws every flight, the rocks too: each labelled with a hop of the file (a rock with the deposition
+// whose bed phase it belongs to), in time order.
+TEST_CASE("trajectory: a rock's flight belongs to the hop before it, and time runs on", "[rolling][trajectory]") {
+  // Near the threshold, where a fifth of the lift-offs rock and most grains end at rest, some after a rock.
+  const Scene s = scene_of("validation/nino_1994_gravel_15mm.toml", {"flow.transport_stage=0.7"});
+  std::uint64_t rocks = 0, points = 0;
+  for (std::uint64_t g = 0; g < 40; ++g) {
+    const Trajectory t = trace_grain(s, initial_takeoff_velocity(s), 20, 0, g);
+    for (const Hop& h : t.hops) rocks += h.rocks.count;
+    double last = 0.0;
+    for (const TrajectoryPoint& p : t.points) {
+      REQUIRE(p.hop < t.hops.size());
+      REQUIRE(p.sample.t >= last);
+      last = p.sample.t;
+      ++points;
+    }
+  }
+  INFO(rocks << " rocks in 40 gravel grains' trajectories");
+  CHECK(rocks > 0);
+  CHECK(points > 1000);
+}
