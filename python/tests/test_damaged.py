@@ -49,18 +49,28 @@ def _cli(*args):
 def test_an_index_on_which_libhdf5_crashes_is_one_error(index, tmp_path):  # noqa: F811
     """The units "deg" of the index's mean_takeoff_angle with a huge length: libhdf5 1.10 segfaults, aborts in
     free(), loops inside the attribute read or returns ~48 KB of the heap as the units, depending on the heap's
-    state: each is one SaltationFileError."""
+    state: each is one SaltationFileError. Or it returns "deg" and a NUL from the heap, and h5py the intact units:
+    then the read is the sound file's. Every read below runs in a fresh child, on a heap of its own."""
     raw = open(index, "rb").read()
     bad = _damaged(index, tmp_path / "index.h5", [(_heap_string_length(raw, b"deg"), 0xBB)])
     start = time.monotonic()
-    with pytest.raises(SaltationFileError, match=re.escape(bad) + r": corrupted or unreadable \("):
-        read_index(bad, isolate=True, timeout=5)
+    try:
+        got = read_index(bad, isolate=True, timeout=5)
+        assert _same(dataclasses.replace(got, path=index), read_index(index))
+    except SaltationFileError as e:
+        assert re.match(re.escape(bad) + r": corrupted or unreadable \(", str(e))
     assert time.monotonic() - start < 6
-    code, out, err = _cli("sweep", bad, "--csv", str(tmp_path / "t.csv"))
-    assert (code, out) == (2, "")
-    assert re.fullmatch(f"saltation.analysis: {re.escape(bad)}: corrupted or unreadable .*\n", err)
-    with pytest.raises(SaltationFileError, match="corrupted or unreadable"):
-        saltation.open(bad, isolate=True)
+    csv, sound_csv = tmp_path / "t.csv", tmp_path / "sound.csv"
+    code, out, err = _cli("sweep", bad, "--csv", str(csv))
+    if code == 0:
+        assert _cli("sweep", index, "--csv", str(sound_csv))[0] == 0 and csv.read_text() == sound_csv.read_text()
+    else:
+        assert (code, out) == (2, "")
+        assert re.fullmatch(f"saltation.analysis: {re.escape(bad)}: corrupted or unreadable .*\n", err)
+    try:
+        assert saltation.open(bad, isolate=True).identical(saltation.open(index))
+    except SaltationFileError as e:
+        assert "corrupted or unreadable" in str(e)
 
 
 def test_a_crash_inside_an_isolated_read_is_one_error(tmp_path):
