@@ -284,6 +284,12 @@ void pocket_keys(std::vector<SceneKey>& keys) {
       "moves, then the first sample over it drawn from the quasi-stationary exit of the AR(1) process (the same "
       "rests within statistical error, docs/model.md)",
       [](auto& s) -> auto& { return s.bed.rest_sampling; }));
+  keys.push_back(choice<PocketReturn>(
+      "bed.pocket_return", {{"rest", PocketReturn::Rest}, {"hop", PocketReturn::Hop}},
+      "a lift-off whose flight falls back into the pocket it left (bed.entrainment = moment-balance, random bed): "
+      "rest = the grain rocked in its pocket, no hop: its flight time joins the rest and /rolling/rocks counts it "
+      "(a grain is entrained once it leaves its pocket, Diplas et al. 2008); hop = recorded as a hop",
+      [](auto& s) -> auto& { return s.bed.pocket_return; }));
 }
 
 void entrainment_keys(std::vector<SceneKey>& keys) {

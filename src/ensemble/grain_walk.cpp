@@ -152,8 +152,8 @@ Rebound GrainWalk::splash_landed(const Flight& flight) {
 }
 
 bool GrainWalk::rocks_back(const Hop& hop, const PocketSite& site) const {
-  return held_ && lifted_from_ && hop.start == StartKind::Entrainment && site.key == lifted_from_->key &&
-         site.sphere == lifted_from_->sphere;
+  return scene_.bed.pocket_return == PocketReturn::Rest && held_ && lifted_from_ &&
+         hop.start == StartKind::Entrainment && site.key == lifted_from_->key && site.sphere == lifted_from_->sphere;
 }
 
 void GrainWalk::rock(const Hop& hop, const ArcState& settled) {

@@ -246,35 +246,50 @@ TEST_CASE("moment-balance: a lift-off from the arc starts a flight, not a touch 
   CHECK(instants * 500 <= lift_offs);  // at most 0.2 %
 }
 
-// A lift-off that falls back into the pocket it left (a grain rocking in its pocket; Diplas et al. 2008 count a
-// grain entrained once it has left its pocket) is no hop: the hops' indices run on without it and its time is
-// rest. Without the rule 2.6 % of these lift-off flights end within 0.25 D of their start (4.4 % over 10^4
-// grains of the gravel scene).
-TEST_CASE("moment-balance: a lift-off that falls back into its pocket is no hop but part of the rest", "[rolling]") {
-  const Scene s = scene_of("validation/nino_1994_gravel_15mm.toml", {});
+namespace {
+// The rocks, lift-off flights and lift-off flights shorter than 0.25 D over 200 grains x 12 hops of `s`; checks
+// that the hops' indices run on and that a hop with rocks is a deposition with a rest.
+struct LiftOffs {
+  std::uint64_t rocks = 0, flights = 0, short_flights = 0;
+};
+LiftOffs lift_offs(const Scene& s) {
   const SaltationModel model(s);
   const Entrainment law(s, model.turbulence());
-  std::uint64_t rocks = 0, lift_offs = 0, short_lift_offs = 0;
+  LiftOffs l;
   for (std::uint64_t g = 0; g < 200; ++g) {
     Engine engine = make_stream(8, g);
     std::uint64_t next = 0;
     follow_grain(model, law, initial_takeoff_velocity(s), 12, engine, [&](const Hop& h) {
       REQUIRE(h.index == next++);
       if (h.rocks.count > 0) {
-        rocks += h.rocks.count;
+        l.rocks += h.rocks.count;
         REQUIRE(h.outcome == Outcome::Deposition);
         REQUIRE(h.rest_time > 0.0);  // finite: at least the rocks' flights
         REQUIRE(h.rocks.steps >= h.rocks.count);
       }
       if (h.start != StartKind::Entrainment || h.index == 0) return;
-      ++lift_offs;
-      short_lift_offs += std::abs(h.flight.length) < 0.25 * s.sediment.diameter;
+      ++l.flights;
+      l.short_flights += std::abs(h.flight.length) < 0.25 * s.sediment.diameter;
     });
   }
-  INFO(rocks << " rocks; " << short_lift_offs << " of " << lift_offs << " lift-off flights end within 0.25 D");
-  CHECK(rocks > 10);
-  CHECK(lift_offs > 300);
-  CHECK(short_lift_offs * 100 <= 2 * lift_offs);  // at most 2 % (0.6 % over 10^4 grains)
+  return l;
+}
+}  // namespace
+
+// A lift-off that falls back into the pocket it left (a grain rocking in its pocket; Diplas et al. 2008 count a
+// grain entrained once it has left its pocket) is no hop under bed.pocket_return = rest: the hops' indices run on
+// without it and its time is rest. As hops (bed.pocket_return = hop) 3.3 % of these lift-off flights end within
+// 0.25 D of their start (4.4 % over 10^4 grains of the gravel scene).
+TEST_CASE("moment-balance: a lift-off that falls back into its pocket is no hop but part of the rest", "[rolling]") {
+  const LiftOffs rest = lift_offs(scene_of("validation/nino_1994_gravel_15mm.toml", {}));
+  INFO(rest.rocks << " rocks; " << rest.short_flights << " of " << rest.flights << " lift-off flights end within 0.25 D");
+  CHECK(rest.rocks > 10);
+  CHECK(rest.flights > 300);
+  CHECK(rest.short_flights * 100 <= 2 * rest.flights);  // at most 2 % (0.6 % over 10^4 grains)
+  const LiftOffs hop = lift_offs(scene_of("validation/nino_1994_gravel_15mm.toml", {"bed.pocket_return=hop"}));
+  INFO(hop.short_flights << " of " << hop.flights << " lift-off flights end within 0.25 D as hops");
+  CHECK(hop.rocks == 0);
+  CHECK(hop.short_flights * 100 > 2 * hop.flights);
 }
 
 // A rebound whose ballistic path runs into the next bed grain's face deposits in the pocket between the two: without

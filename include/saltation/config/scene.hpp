@@ -75,6 +75,10 @@ enum class EntrainmentLaw {
 };
 
 // How a rest in a pocket (bed.entrainment = moment-balance) samples the fluid (docs/model.md, "Pockets and rolling").
+// A lift-off flight that falls back into the pocket it left (moment-balance, random bed): part of the rest (the
+// grain rocked in its pocket; Diplas et al. 2008), or a hop as any other flight.
+enum class PocketReturn { Rest, Hop };
+
 enum class RestSampling {
   QuasiStationary,  // explicitly until the fluid's state has forgotten the rest's start, then the first exit
   Explicit,         // every sample tested until the grain moves
@@ -96,6 +100,7 @@ struct BedCollision {
   double rolling_friction = 0.05;
   double threshold_sigmas = 3.0;
   RestSampling rest_sampling = RestSampling::QuasiStationary;
+  PocketReturn pocket_return = PocketReturn::Rest;
 };
 
 enum class GrainCollisionMode { None, MeanForce, Stochastic };
