@@ -269,8 +269,14 @@ TEST_CASE("saltation run: histograms.Q.max = auto gives the same edges twice, st
   CHECK(edges.back() != 60.0);  // not the default range
   CHECK(edges.size() == 125);   // the bins stay
   CHECK_THAT(a.string_attribute("/", "scene_resolved"), Catch::Contains("max = \"auto\""));
-  CHECK_THAT(dir.sh("$CLI check $SCENE --set histograms.length.max=auto").out,
-             Catch::Matches(R"([\s\S]*histograms\.length\.max +"auto"[\s\S]*)"));
+  // Line by line: std::regex recurses once a character, and [\s\S]* over the whole listing overflows the stack
+  // under AddressSanitizer.
+  const std::string listing = dir.sh("$CLI check $SCENE --set histograms.length.max=auto").out;
+  std::istringstream lines(listing);
+  int auto_lines = 0;
+  for (std::string l; std::getline(lines, l);)
+    auto_lines += std::regex_search(l, std::regex(R"(histograms\.length\.max +"auto")"));
+  CHECK(auto_lines == 1);
   const Result bad = dir.sh("$CLI check $SCENE --set histograms.length.min=auto");
   CHECK(bad.exit_code == 2);
   CHECK_THAT(bad.err, Catch::Contains("histograms.length.min must be a number"));
