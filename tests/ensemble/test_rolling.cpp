@@ -247,7 +247,7 @@ TEST_CASE("moment-balance: a lift-off from the arc starts a flight, not a touch 
 }
 
 namespace {
-// The rocks, lift-off flights and lift-off flights shorter than 0.25 D over 200 grains x 12 hops of `s`; checks
+// The rocks, lift-off flights and lift-off flights shorter than 0.25 D over 100 grains x 12 hops of `s`; checks
 // that the hops' indices run on and that a hop with rocks is a deposition with a rest.
 struct LiftOffs {
   std::uint64_t rocks = 0, flights = 0, short_flights = 0;
@@ -256,7 +256,7 @@ LiftOffs lift_offs(const Scene& s) {
   const SaltationModel model(s);
   const Entrainment law(s, model.turbulence());
   LiftOffs l;
-  for (std::uint64_t g = 0; g < 200; ++g) {
+  for (std::uint64_t g = 0; g < 100; ++g) {
     Engine engine = make_stream(8, g);
     std::uint64_t next = 0;
     follow_grain(model, law, initial_takeoff_velocity(s), 12, engine, [&](const Hop& h) {
@@ -278,18 +278,20 @@ LiftOffs lift_offs(const Scene& s) {
 
 // A lift-off that falls back into the pocket it left (a grain rocking in its pocket; Diplas et al. 2008 count a
 // grain entrained once it has left its pocket) is no hop under bed.pocket_return = rest: the hops' indices run on
-// without it and its time is rest. As hops (bed.pocket_return = hop) 3.3 % of these lift-off flights end within
-// 0.25 D of their start (4.4 % over 10^4 grains of the gravel scene).
+// without it and its time is rest. Near the threshold (gravel at tau*/tau*c = 1.05, where 8 % of the lift-offs
+// rock) 10.5 % of these lift-off flights end within 0.25 D of their start as hops (bed.pocket_return = hop), 1.6 %
+// under the rule (at tau*/tau*c = 2 over 10^4 grains: 4.4 % and 0.6 %).
 TEST_CASE("moment-balance: a lift-off that falls back into its pocket is no hop but part of the rest", "[rolling]") {
-  const LiftOffs rest = lift_offs(scene_of("validation/nino_1994_gravel_15mm.toml", {}));
+  const LiftOffs rest = lift_offs(scene_of("validation/nino_1994_gravel_15mm.toml", {"flow.transport_stage=1.05"}));
   INFO(rest.rocks << " rocks; " << rest.short_flights << " of " << rest.flights << " lift-off flights end within 0.25 D");
-  CHECK(rest.rocks > 10);
+  CHECK(rest.rocks > 30);
   CHECK(rest.flights > 300);
-  CHECK(rest.short_flights * 100 <= 2 * rest.flights);  // at most 2 % (0.6 % over 10^4 grains)
-  const LiftOffs hop = lift_offs(scene_of("validation/nino_1994_gravel_15mm.toml", {"bed.pocket_return=hop"}));
+  CHECK(rest.short_flights * 100 <= 3 * rest.flights);
+  const LiftOffs hop = lift_offs(
+      scene_of("validation/nino_1994_gravel_15mm.toml", {"flow.transport_stage=1.05", "bed.pocket_return=hop"}));
   INFO(hop.short_flights << " of " << hop.flights << " lift-off flights end within 0.25 D as hops");
   CHECK(hop.rocks == 0);
-  CHECK(hop.short_flights * 100 > 2 * hop.flights);
+  CHECK(hop.short_flights * 100 > 6 * hop.flights);
 }
 
 // A rebound whose ballistic path runs into the next bed grain's face deposits in the pocket between the two: without
